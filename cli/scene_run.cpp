@@ -172,6 +172,18 @@ device::HandDef scripted_hand(const engine::RunDef& run) {
     }
     p = w.back().position_m;
   };
+  // the fingers: squeeze linear between waypoints, the gripper open at the start
+  hand.gripper_start_rad = run.gripper_start_rad;
+  hand.gripper_force_n = [w](double t) {
+    if (t <= w.front().t_s) return w.front().gripper_force_n;
+    for (std::size_t k = 1; k < w.size(); ++k) {
+      if (t <= w[k].t_s) {
+        const double u = (t - w[k - 1].t_s) / (w[k].t_s - w[k - 1].t_s);
+        return w[k - 1].gripper_force_n + u * (w[k].gripper_force_n - w[k - 1].gripper_force_n);
+      }
+    }
+    return w.back().gripper_force_n;
+  };
   return hand;
 }
 

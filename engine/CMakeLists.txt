@@ -1,10 +1,16 @@
 # hapto::engine: haptic world, mesh queries (Embree), god-object proxy, walls
 find_package(embree 3 REQUIRED)
 find_package(assimp REQUIRED)
+find_package(PkgConfig REQUIRED)
+# Bullet in double precision (its float64 build defines BT_USE_DOUBLE_PRECISION)
+pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
 
 add_library(hapto_engine STATIC
+  src/engine.cpp
+  src/haptic_bodies.cpp
   src/haptic_loop.cpp
   src/haptic_world.cpp
+  src/mass_properties.cpp
   src/mesh_bvh.cpp
   src/mesh_import.cpp
   src/mesh_import_clean.cpp
@@ -19,7 +25,10 @@ add_library(hapto_engine STATIC
   src/passivity_search.cpp
   src/passivity_sim.cpp
   src/passivity_sweep.cpp
+  src/physics_world.cpp
   src/proxy.cpp
+  src/recording.cpp
+  src/replay.cpp
   src/scene_io.cpp
   src/scene_model.cpp
   src/shapes.cpp
@@ -32,7 +41,7 @@ target_include_directories(hapto_engine PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 find_package(Threads REQUIRED)
-target_link_libraries(hapto_engine PUBLIC hapto::device Eigen3::Eigen Threads::Threads PRIVATE embree assimp::assimp)
+target_link_libraries(hapto_engine PUBLIC hapto::device Eigen3::Eigen Threads::Threads PRIVATE embree assimp::assimp PkgConfig::BULLET)
 hapto_warnings(hapto_engine)
 
 install(TARGETS hapto_engine EXPORT haptoTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})

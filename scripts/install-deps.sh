@@ -10,7 +10,7 @@ packages=(
   # libraries
   libeigen3-dev libyaml-cpp-dev libpng-dev
   # haptic core and meshes (engine/)
-  libembree-dev libassimp-dev libfcl-dev libccd-dev libmeshoptimizer-dev
+  libembree-dev libassimp-dev libfcl-dev libccd-dev libbullet-dev libmeshoptimizer-dev
   # rendering (render/)
   libegl-dev libgl-dev libopengl-dev libegl-mesa0 libgl1-mesa-dri
   # tests and benchmarks
@@ -19,6 +19,8 @@ packages=(
   assimp-testmodels
   # formatting (used by the format check)
   clang-format
+  # the fuzz targets (scripts/fuzz.sh): clang with libFuzzer and the sanitizer runtimes
+  clang libclang-rt-14-dev
 )
 
 missing=()

@@ -49,6 +49,11 @@ void SimPlant::reset(const Eigen::Vector3d& alpha) {
 void SimPlant::set_hand(const HandDef& hand) {
   hand_ = hand;
   hand_anchor_ = position();
+  if (hand.active && hand.gripper_start_rad >= 0.0) {
+    x_[15] =
+        std::clamp(hand.gripper_start_rad, model_.limits.gripper_min, model_.limits.gripper_max);
+    x_[16] = 0.0;
+  }
 }
 
 Eigen::Vector3d SimPlant::position() const {
@@ -190,9 +195,13 @@ void SimPlant::derivative(double t, const State& x, const Eigen::Vector3d& tau_c
   dx.segment<3>(0) = ad;
   dx.segment<3>(3) = M.ldlt().solve(rhs);
 
-  // gripper: a sector on its motor, torque-driven
+  // gripper: a sector on its motor, torque-driven, squeezed (closed) by the fingers
+  const double squeeze = hand_.active && hand_.gripper_force_n
+                             ? hand_.gripper_force_n(t) * hand_.gripper_lever_m
+                             : 0.0;
   dx[15] = x[16];
-  dx[16] = (g_cmd - def_.gripper_viscous_nm_s_per_rad * x[16]) / def_.gripper_inertia_kg_m2;
+  dx[16] =
+      (g_cmd - squeeze - def_.gripper_viscous_nm_s_per_rad * x[16]) / def_.gripper_inertia_kg_m2;
 }
 
 void SimPlant::step(double h, const Eigen::Vector3d& tau_cmd, double gripper_tau_cmd) noexcept {

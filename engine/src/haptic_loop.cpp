@@ -14,6 +14,7 @@
 
 #include "hapto/device/clock.hpp"
 #include "hapto/device/kinematics.hpp"
+#include "hapto/device/wrist.hpp"
 
 namespace hapto::engine {
 
@@ -26,6 +27,7 @@ double now_s() noexcept { return monotonic_seconds(); }
 HapticLoop::HapticLoop(device::Device& device, const HapticWorld& world, HapticLoopDef def)
     : device_(device),
       world_(world),
+      bodies_(def.bodies, def.grasp),
       def_(def),
       gravity_(device::LumpedGravity::from_point_mass(device.model())),
       period_s_(1.0 / def.rate_hz) {
@@ -48,6 +50,9 @@ void HapticLoop::tick() noexcept {
   last_tick_wall_ = t0;
   ++counters_.ticks;
   const device::DeviceModel& model = device_.model();
+  const bool ramp_down = ramp_down_requested_.load(std::memory_order_relaxed);
+  std::uint32_t flags = next_flags_ | (ramp_down ? kRecordRampDown : 0u);
+  next_flags_ = 0;
 
   // read: a failed read or a fault bit means zero torque this tick
   const bool read_ok = device_.read(sample_);
@@ -76,23 +81,46 @@ void HapticLoop::tick() noexcept {
   const Eigen::Vector3d p_W = map.offset + map.rotation * (map.scale * p_D);
   const Eigen::Vector3d v_W = map.rotation * (map.scale * v_D);
 
+  // dynamic bodies: the newest poses move their objects (and the proxy on them)
+  const double tol = def_.proxy.tolerance_rel * world_.scale();
+  bodies_.update_poses(world_, proxy_, tol);
+
   // proxy and force in the world; back to the device frame
   Eigen::Vector3d F_D = Eigen::Vector3d::Zero();
+  ContactForce cf;
+  CouplingForce coupling;
+  double scale = 0.0;
   if (!write_zero) {
     if (!proxy_placed_) {
       proxy_.position = p_W;  // the hand starts in free space
       proxy_placed_ = true;
     }
     proxy_step(world_, def_.proxy, p_W, proxy_);
-    const ContactForce cf = contact_force(world_, proxy_, p_W, v_W);
-    F_D = map.rotation.transpose() * cf.force;
-    // fade in after start, then clip
-    const double ramp = def_.force_ramp_s > 0.0
-                            ? std::clamp((sample_.t - t_start_) / def_.force_ramp_s, 0.0, 1.0)
-                            : 1.0;
+    // damping acts on the velocity relative to the surface touched
+    const int touched = proxy_.plane_count > 0 ? proxy_.planes[0].object : -1;
+    const Eigen::Vector3d v_rel = v_W - bodies_.surface_velocity(touched, proxy_.position);
+    cf = contact_force(world_, proxy_, p_W, v_rel);
+    // a grasped body pulls the hand through the coupling
+    ToolPose tool;
+    tool.p_W = p_W;
+    tool.R_W = map.rotation * device::wrist_rotation(sample_.wrist);
+    tool.v_W = v_W;
+    tool.gripper = sample_.gripper;
+    coupling = bodies_.couple(world_, tool);
+    const Eigen::Vector3d F_W = cf.force + coupling.force_on_hand;
+    F_D = map.rotation.transpose() * F_W;
+    // fade in after start (and out when a stop is asked for), then clip
+    double ramp = def_.force_ramp_s > 0.0
+                      ? std::clamp((sample_.t - t_start_) / def_.force_ramp_s, 0.0, 1.0)
+                      : 1.0;
+    ramp = std::min(ramp, ramp_down_factor(ramp_down));
+    scale = ramp;
     F_D *= ramp;
     const double f = F_D.norm();
-    if (f > def_.max_force_n) F_D *= def_.max_force_n / f;
+    if (f > def_.max_force_n) {
+      scale *= def_.max_force_n / f;
+      F_D *= def_.max_force_n / f;
+    }
     // runaway: the handle moving faster than any hand does
     if (v_D.norm() > def_.max_speed_m_per_s) {
       ++counters_.runaway;
@@ -108,7 +136,14 @@ void HapticLoop::tick() noexcept {
   if (!write_zero) {
     cmd.tau = J.transpose() * F_D;
     if (def_.gravity_compensation) cmd.tau += gravity_.torque(sample_.alpha, J);
-    cmd.gripper_tau = input_.gripper_force_n * def_.gripper_lever_m;
+    // a stop fades gravity compensation out too: after it the device is limp
+    if (ramp_down) {
+      const double down = ramp_down_factor(true);
+      cmd.tau *= down;
+      if (down <= 0.0) write_zero = true;
+    }
+    cmd.gripper_tau =
+        (input_.gripper_force_n + scale * coupling.finger_force_n) * def_.gripper_lever_m;
     if (!cmd.tau.allFinite() || !std::isfinite(cmd.gripper_tau) || !p_W.allFinite() ||
         !F_D.allFinite()) {
       ++counters_.non_finite;
@@ -118,17 +153,25 @@ void HapticLoop::tick() noexcept {
   if (write_zero) {
     device_.write_zero();
     F_D.setZero();
+    scale = 0.0;
+    if (ramp_down) ramped_down_.store(true);
   } else {
     device_.write(cmd);
   }
+
+  // the bodies get the reaction of exactly what the hand was sent
+  // (walls are static: their part has no body to push)
+  const Eigen::Vector3d f_contact = scale * (cf.force - cf.wall_force);
+  coupling.force_on_hand *= scale;
+  coupling.torque_on_body *= scale;
+  bodies_.accumulate(cf.object, proxy_.position, f_contact, coupling, period_s_, counters_.ticks);
 
   // compute time and its budget
   const double compute = now_s() - t0 + injected_delay_s_;
   compute_.record(compute);
   if (compute > def_.compute_budget_s && !virtual_time_) {
     ++counters_.budget_overruns;
-    ++counters_.watchdog_events;
-    disabled_until_ = sample_.t + def_.watchdog_hold_s;
+    trip_watchdog();
   }
 
   // publish
@@ -142,7 +185,38 @@ void HapticLoop::tick() noexcept {
   state_.gripper_tau = device_.last_sent().gripper_tau;
   state_.in_contact = proxy_.in_contact;
   state_.force_enabled = !write_zero;
+  state_.grasped_body = bodies_.grasped();
+  state_.poses_step = bodies_.poses_step();
+  state_.force_scale = scale;
   mailbox_.write(state_);
+
+  // the recording: what was read, what was sent, which poses were used
+  if (recorder_) {
+    TickRecord r;
+    r.tick = counters_.ticks;
+    r.sample = sample_;
+    r.sent = device_.last_sent();
+    r.poses_step = bodies_.poses_step();
+    r.flags = flags;
+    recorder_->push_tick(r);
+  }
+}
+
+double HapticLoop::ramp_down_factor(bool requested) noexcept {
+  if (!requested) return 1.0;
+  if (ramp_down_start_ < 0.0) ramp_down_start_ = sample_.t;
+  const double down =
+      def_.force_ramp_down_s > 0.0
+          ? std::clamp(1.0 - (sample_.t - ramp_down_start_) / def_.force_ramp_down_s, 0.0, 1.0)
+          : 0.0;
+  if (down <= 0.0) ramped_down_.store(true);
+  return down;
+}
+
+void HapticLoop::trip_watchdog() noexcept {
+  ++counters_.watchdog_events;
+  disabled_until_ = sample_.t + def_.watchdog_hold_s;
+  next_flags_ |= kRecordWatchdogBefore;
 }
 
 void HapticLoop::setup_realtime() {
@@ -176,8 +250,7 @@ void HapticLoop::run() noexcept {
     if (now > deadline) {
       ++counters_.missed_deadlines;
       if (++consecutive_misses_ >= def_.watchdog_missed_deadlines) {
-        ++counters_.watchdog_events;
-        disabled_until_ = sample_.t + def_.watchdog_hold_s;
+        trip_watchdog();
         consecutive_misses_ = 0;
       }
       // far behind (a stall): start a fresh schedule instead of racing to catch up

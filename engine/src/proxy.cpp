@@ -278,8 +278,10 @@ ContactForce contact_force(const HapticWorld& world, const ProxyState& s,
     const Eigen::Vector3d n = w.normal.normalized();
     const double d = -(x_d - w.point).dot(n);  // penetration depth
     if (d <= 0.0) continue;
-    out.force +=
+    const Eigen::Vector3d f =
         w.material.stiffness_n_per_m * d * n - w.material.damping_n_s_per_m * v_d.dot(n) * n;
+    out.force += f;
+    out.wall_force += f;
   }
   return out;
 }

@@ -181,6 +181,15 @@ SceneDef parse_scene_text(const std::string& text, const std::string& file_name)
   if (s.lights.size() > 4) root.fail("lights", "at most 4 lights");
   if (s.lights.empty()) s.lights.push_back(LightDef{});
   if (root.has("background")) s.background = root.vec3("background", 0.0, 1.0, "");
+  // the physics thread
+  if (root.has("physics")) {
+    MapReader ph = root.child("physics");
+    s.physics.enabled = ph.boolean_or("enabled", true);
+    s.physics.step_s = ph.number_or("step_s", 1e-3, 1e-4, 0.02, "s");
+    if (ph.has("gravity_m_s2"))
+      s.physics.gravity_m_s2 = ph.vec3("gravity_m_s2", -100.0, 100.0, "m/s^2");
+    ph.finish();
+  }
   // headless runs
   if (root.has("run")) {
     MapReader r = root.child("run");
@@ -198,6 +207,7 @@ SceneDef parse_scene_text(const std::string& text, const std::string& file_name)
         if (p.t_s <= last_t) w.fail("t_s", "waypoint times must increase");
         last_t = p.t_s;
         p.position_m = w.vec3("position_m", -kLen, kLen, "m");
+        p.gripper_force_n = w.number_or("gripper_force_n", 0.0, -20.0, 20.0, "N");
         w.finish();
         s.run.hand.push_back(p);
       }

@@ -6,6 +6,10 @@ hapto_test(engine_tests
   scene_test.cpp)
 target_link_libraries(engine_tests PRIVATE hapto::engine)
 
+# the dual-rate engine: Bullet beside the haptic loop, recording and replay
+hapto_test(dual_rate_tests dual_rate_test.cpp)
+target_link_libraries(dual_rate_tests PRIVATE hapto::engine)
+
 # its own binary: it replaces the global operator new to count allocations
 hapto_test(tick_alloc_tests tick_alloc_test.cpp)
 target_link_libraries(tick_alloc_tests PRIVATE hapto::engine)

@@ -44,7 +44,9 @@ struct HandDef {
   // target position and velocity at time t, frame D; empty: hold the grasp point
   std::function<void(double t, Eigen::Vector3d& p, Eigen::Vector3d& v)> target;
   std::function<Eigen::Vector3d(double t)> wrist;   // wrist angles over time (optional)
-  std::function<double(double t)> gripper_force_n;  // squeeze (optional)
+  std::function<double(double t)> gripper_force_n;  // squeeze, closing > 0 (optional) [N]
+  double gripper_lever_m = 0.02;                    // fingers' lever on the gripper [m]
+  double gripper_start_rad = -1.0;                  // gripper angle at set_hand (< 0: as is)
 };
 
 // Fig. 9: the end effector clamped to a stiff 3-axis force sensor

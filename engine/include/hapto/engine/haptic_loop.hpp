@@ -11,14 +11,17 @@
 #include <cstdint>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
 #include "hapto/device/device.hpp"
 #include "hapto/device/gravity.hpp"
+#include "hapto/engine/haptic_bodies.hpp"
 #include "hapto/engine/haptic_world.hpp"
 #include "hapto/engine/proxy.hpp"
+#include "hapto/engine/recording.hpp"
 #include "hapto/engine/tick_stats.hpp"
 #include "hapto/engine/triple_buffer.hpp"
 
@@ -37,6 +40,7 @@ struct HapticLoopDef {
   ProxyDef proxy;
   bool gravity_compensation = true;
   double force_ramp_s = 0.5;          // forces fade in over this after start [s]
+  double force_ramp_down_s = 0.2;     // and out over this when a stop is asked for [s]
   double max_force_n = 20.0;          // clipped before the torques [N]
   int watchdog_missed_deadlines = 5;  // consecutive misses that turn force off
   double compute_budget_s = 0.8e-3;   // a tick computing longer turns force off [s]
@@ -49,6 +53,9 @@ struct HapticLoopDef {
   int fifo_priority = 80;
   int cpu = -1;  // pin to this CPU (-1: no pinning)
   bool lock_memory = true;
+  // dynamic bodies felt at the haptic rate, and grasping them with the gripper
+  std::vector<HapticBodyLink> bodies;
+  GraspDef grasp;
 };
 
 // what other threads send the haptic thread (latest value wins)
@@ -68,6 +75,9 @@ struct HapticState {
   double gripper_tau = 0.0;                           // commanded gripper torque [N m]
   bool in_contact = false;
   bool force_enabled = false;
+  int grasped_body = -1;         // body held by the gripper (-1: none)
+  std::uint64_t poses_step = 0;  // physics step of the body poses this tick used
+  double force_scale = 0.0;      // ramps and clipping applied to the force
 };
 
 struct LoopCounters {
@@ -96,6 +106,11 @@ class HapticLoop {
   // one tick (the thread calls this; tests and virtual-time runs may call it directly)
   void tick() noexcept;
 
+  // fade the force out over force_ramp_down_s (any thread: e.g. on SIGINT); ramped_down()
+  // turns true once it is zero
+  void request_ramp_down() noexcept { ramp_down_requested_.store(true); }
+  bool ramped_down() const noexcept { return ramped_down_.load(); }
+
   // the thread: start() returns once it runs; stop() ramps force to zero and joins
   void start();
   void stop() noexcept;
@@ -108,9 +123,18 @@ class HapticLoop {
   const HapticState& state() const noexcept { return state_; }
   const ProxyState& proxy() const noexcept { return proxy_; }
   const RealtimeReport& realtime() const noexcept { return rt_; }
+  // the haptic thread's own copy of the world (bodies move in it)
+  const HapticWorld& world() const noexcept { return world_; }
+  HapticBodies& bodies() noexcept { return bodies_; }
+  const HapticBodies& bodies() const noexcept { return bodies_; }
   // latest state for other threads, and their inputs to the tick
   TripleBuffer<HapticState>& mailbox() noexcept { return mailbox_; }
   TripleBuffer<HapticInput>& inbox() noexcept { return inbox_; }
+
+  // record every tick (set before start(); the recorder outlives the loop's run)
+  void set_recorder(Recorder* recorder) noexcept { recorder_ = recorder; }
+  // turn force off for watchdog_hold_s as the watchdog does (replay, fault tests)
+  void trip_watchdog() noexcept;
 
   // inject the time a tick took on top of its real compute (fault tests) [s]
   void inject_compute_delay(double seconds) noexcept { injected_delay_s_ = seconds; }
@@ -118,9 +142,11 @@ class HapticLoop {
  private:
   void run() noexcept;
   void setup_realtime();
+  double ramp_down_factor(bool requested) noexcept;  // 1 .. 0 over force_ramp_down_s
 
   device::Device& device_;
-  const HapticWorld& world_;
+  HapticWorld world_;
+  HapticBodies bodies_;
   HapticLoopDef def_;
   device::LumpedGravity gravity_;
   double period_s_;
@@ -142,6 +168,11 @@ class HapticLoop {
   bool proxy_placed_ = false;
   bool virtual_time_ = false;  // the device steps a simulated clock: no wall-clock checks
   double injected_delay_s_ = 0.0;
+  double ramp_down_start_ = -1.0;  // device time the stop ramp began
+  Recorder* recorder_ = nullptr;
+  std::uint32_t next_flags_ = 0;  // record flags for the next tick
+  std::atomic<bool> ramp_down_requested_{false};
+  std::atomic<bool> ramped_down_{false};
 
   std::thread thread_;
   std::atomic<bool> running_{false};

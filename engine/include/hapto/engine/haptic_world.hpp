@@ -1,7 +1,10 @@
 // haptic_world.hpp: the immutable set of things the hand can touch.
 //
-// Built once (meshes with their BVHs, primitives, walls, materials); the haptic thread
-// only reads it. All coordinates are in the world frame W [m].
+// Built once (meshes with their BVHs, primitives, walls, materials). The shapes never
+// change; what may change is each object's pose (dynamic bodies) and whether it is felt:
+// the haptic thread keeps its own copy for that (copying shares the BVHs) and sets poses
+// between queries with set_pose(), which allocates nothing. All coordinates are in the
+// world frame W [m].
 #pragma once
 
 #include <memory>
@@ -54,7 +57,11 @@ class HapticWorld {
   explicit HapticWorld(HapticWorldDef def);
 
   WorldHit cast(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const noexcept;
+  // the same against one object only (enabled or not)
+  WorldHit cast_object(int object, const Eigen::Vector3d& a,
+                       const Eigen::Vector3d& b) const noexcept;
   WorldClosest closest(const Eigen::Vector3d& p, double radius) const noexcept;
+  WorldClosest closest_object(int object, const Eigen::Vector3d& p, double radius) const noexcept;
   const Material& material(int object) const noexcept;
   // true when p lies over the mesh triangle (its projection inside it); false for
   // primitives, whose surfaces curve away from any tangent plane
@@ -63,6 +70,14 @@ class HapticWorld {
   // nearest p_W on it (the face normal for primitives or meshes without normals)
   Eigen::Vector3d shaded_normal(int object, std::uint32_t triangle, const Eigen::Vector3d& p_W,
                                 const Eigen::Vector3d& face_normal_W) const noexcept;
+  // where an object is (mesh frame or shape frame in the world), and moving it
+  const Eigen::Isometry3d& pose(int object) const noexcept;
+  void set_pose(int object, const Eigen::Isometry3d& X_WO) noexcept;
+  // a disabled object is not met by cast() or closest() (e.g. a body held in the hand)
+  void set_enabled(int object, bool enabled) noexcept;
+  bool enabled(int object) const noexcept {
+    return enabled_[static_cast<std::size_t>(object)] != 0;
+  }
   const std::vector<WallDef>& walls() const noexcept { return def_.walls; }
   const HapticWorldDef& def() const noexcept { return def_; }
   int object_count() const noexcept {
@@ -72,7 +87,15 @@ class HapticWorld {
   double scale() const noexcept { return scale_; }
 
  private:
+  void cast_mesh(std::size_t i, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                 WorldHit& best) const noexcept;
+  void cast_primitive_object(std::size_t i, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                             WorldHit& best) const noexcept;
+  void closest_in(std::size_t object, const Eigen::Vector3d& p, WorldClosest& best) const noexcept;
+
   HapticWorldDef def_;
+  std::vector<Eigen::Isometry3d> X_MW_;  // per mesh: the inverse of its pose (cached)
+  std::vector<char> enabled_;            // per object
   double scale_ = 1.0;
 };
 

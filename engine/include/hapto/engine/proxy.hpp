@@ -52,6 +52,7 @@ struct ContactForce {
   Eigen::Vector3d normal = Eigen::Vector3d::Zero();  // contact normal (unit), zero if free
   double penetration = 0.0;                          // |device - proxy| along the normal [m]
   int object = -1;
+  Eigen::Vector3d wall_force = Eigen::Vector3d::Zero();  // the walls' part of `force` [N]
 };
 
 // move the proxy towards the device position x_d (world frame)

@@ -79,6 +79,7 @@ struct LightDef {
 struct HandWaypoint {
   double t_s = 0.0;
   Eigen::Vector3d position_m = Eigen::Vector3d::Zero();  // device frame
+  double gripper_force_n = 0.0;                          // finger squeeze (closing > 0) [N]
 };
 
 struct RunDef {
@@ -88,6 +89,14 @@ struct RunDef {
   std::vector<HandWaypoint> hand;  // the scripted hand, linear between waypoints
   double hand_stiffness_n_per_m = 300.0;
   double hand_damping_n_s_per_m = 8.0;
+  double gripper_start_rad = 0.5;  // the scripted hand's gripper starts open
+};
+
+// the physics thread's settings
+struct PhysicsSceneDef {
+  bool enabled = true;
+  double step_s = 1e-3;
+  Eigen::Vector3d gravity_m_s2{0.0, 0.0, -9.81};
 };
 
 struct SceneDef {
@@ -101,6 +110,7 @@ struct SceneDef {
   std::vector<CameraDef> cameras;
   std::vector<LightDef> lights;
   Eigen::Vector3d background{0.12, 0.13, 0.15};
+  PhysicsSceneDef physics;
   RunDef run;
 };
 

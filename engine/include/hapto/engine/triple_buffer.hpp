@@ -37,6 +37,14 @@ class TripleBuffer {
     out = slots_[front_];
     return false;
   }
+  // reader: copy only when a newer value was published (large values, every tick)
+  bool read_fresh(T& out) noexcept {
+    if (!(middle_.load(std::memory_order_acquire) & kFresh)) return false;
+    const std::uint8_t old = middle_.exchange(front_, std::memory_order_acq_rel);
+    front_ = old & kIndex;
+    out = slots_[front_];
+    return true;
+  }
 
  private:
   static constexpr std::uint8_t kIndex = 0x3, kFresh = 0x4;

@@ -1,0 +1,116 @@
+// recording.hpp: what a run records so it can be replayed bit for bit.
+//
+// The haptic thread records, per tick, the joint sample it read, the command that left
+// the host, and which physics step's body poses it used; the physics thread records, per
+// step, which haptic tick's impulse sums it applied. Those two orderings are all the
+// non-determinism a two-thread run has: replaying them in virtual time through the same
+// engine gives the same forces, bit for bit (replay.hpp). Both threads push fixed-size
+// records into their own lock-free single-producer rings; a writer drains them into an
+// append-only file, so a run stopped at any moment leaves a readable recording (a cut
+// last record is dropped and reported).
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "hapto/device/device.hpp"
+
+namespace hapto::engine {
+
+enum RecordFlags : std::uint32_t {
+  kRecordWatchdogBefore = 1u << 0,  // the watchdog turned force off just before this tick
+  kRecordRampDown = 1u << 1,        // a stop ramp was under way during this tick
+};
+
+struct TickRecord {
+  std::uint64_t tick = 0;
+  device::JointSample sample;
+  device::JointCommand sent;
+  std::uint64_t poses_step = 0;  // physics step whose poses the tick had
+  std::uint32_t flags = 0;
+};
+
+struct StepRecord {
+  std::uint64_t step = 0;           // after this step
+  std::uint64_t impulses_tick = 0;  // the impulse sums applied were those of this tick
+};
+
+struct RecordingHeader {
+  std::string scene;   // scene file
+  std::string device;  // device name as opened
+  double haptic_rate_hz = 1000.0;
+  double physics_step_s = 1e-3;
+  bool physics = true;
+};
+
+struct Recording {
+  RecordingHeader header;
+  std::vector<TickRecord> ticks;
+  std::vector<StepRecord> steps;
+  bool truncated = false;  // the file ended inside a record
+};
+
+// a single-producer single-consumer ring of fixed-size records (drops when full)
+template <typename T>
+class RecordRing {
+ public:
+  explicit RecordRing(std::size_t capacity_pow2 = 1u << 15)
+      : slots_(capacity_pow2), mask_(capacity_pow2 - 1) {}
+  bool push(const T& r) noexcept {
+    const std::uint64_t h = head_.load(std::memory_order_relaxed);
+    if (h - tail_.load(std::memory_order_acquire) >= slots_.size()) {
+      dropped_.fetch_add(1, std::memory_order_relaxed);
+      return false;
+    }
+    slots_[h & mask_] = r;
+    head_.store(h + 1, std::memory_order_release);
+    return true;
+  }
+  bool pop(T& r) noexcept {
+    const std::uint64_t t = tail_.load(std::memory_order_relaxed);
+    if (t == head_.load(std::memory_order_acquire)) return false;
+    r = slots_[t & mask_];
+    tail_.store(t + 1, std::memory_order_release);
+    return true;
+  }
+  std::uint64_t dropped() const noexcept { return dropped_.load(); }
+
+ private:
+  std::vector<T> slots_;
+  std::size_t mask_;
+  std::atomic<std::uint64_t> head_{0}, tail_{0}, dropped_{0};
+};
+
+// records pushed by the two threads, drained into a file by a third (or by the caller)
+class Recorder {
+ public:
+  // opens (truncates) the file and writes the header; std::runtime_error naming the file
+  Recorder(const std::string& path, const RecordingHeader& header);
+  ~Recorder();
+
+  void push_tick(const TickRecord& r) noexcept { ticks_.push(r); }
+  void push_step(const StepRecord& r) noexcept { steps_.push(r); }
+  // write what is queued; false (and error() says why) when the disk refuses
+  bool drain() noexcept;
+  // drain and close; false on a write error
+  bool close() noexcept;
+  const std::string& error() const noexcept { return error_; }
+  std::uint64_t dropped() const noexcept { return ticks_.dropped() + steps_.dropped(); }
+  const std::string& path() const noexcept { return path_; }
+
+ private:
+  std::string path_;
+  std::FILE* file_ = nullptr;
+  RecordRing<TickRecord> ticks_;
+  RecordRing<StepRecord> steps_;
+  std::string error_;
+};
+
+// read a recording; std::runtime_error naming the file and what is wrong
+Recording read_recording(const std::string& path);
+
+}  // namespace hapto::engine

@@ -1,0 +1,312 @@
+// dual_rate_test.cpp: the haptic loop beside Bullet, through the engine.
+//
+//      hand -> handle ->  (o)  ball, free (no gravity), K = 800 N/m
+//   x=0.045            0.07
+//
+// Expected properties: the momentum a pushed free body gains equals the impulse the hand
+// received, within 1%, whatever the physics step (1, 2.5 ms); a body moving into the
+// proxy pushes the hand; a grasped body hangs from the coupling without its energy
+// growing over 60 s of virtual time; a recording replays bit for bit, from a virtual
+// or a real-time two-thread run; a stop request fades the force out over the ramp; a
+// stalled physics thread does not stall the haptic thread.
+#include <unistd.h>
+#include <cmath>
+
+#include <algorithm>
+#include <cstdio>
+#include <thread>
+
+#include <gtest/gtest.h>
+
+#include "cli/scene_run.hpp"
+#include "hapto/device/clock.hpp"
+#include "hapto/device/model_io.hpp"
+#include "hapto/device/sim_device.hpp"
+#include "hapto/engine/engine.hpp"
+#include "hapto/engine/mass_properties.hpp"
+#include "hapto/engine/replay.hpp"
+
+namespace hapto::engine {
+namespace {
+
+// a scene with one dynamic body; the hand's trajectory and gravity as given
+SceneModel scene_of(const std::string& body_yaml, const std::string& physics_yaml,
+                    const std::string& hand_yaml) {
+  const std::string text = "name: t\nobjects:\n" + body_yaml + "physics: " + physics_yaml +
+                           "\nrun:\n  hand:\n    trajectory:\n" + hand_yaml;
+  return compile_scene(parse_scene_text(text, "test.yaml"));
+}
+
+const char* kBall =
+    "  - name: ball\n    primitive: sphere\n    radius_m: 0.01\n"
+    "    pose: { position_m: [0.07, 0.0, 0.005] }\n"
+    "    haptic: { stiffness_n_per_m: 800 }\n"
+    "    body: { dynamic: true, mass_kg: 0.1, shape: sphere }\n";
+const char* kPush =
+    "      - { t_s: 0.0, position_m: [0.045, 0.0, 0.005] }\n"
+    "      - { t_s: 0.8, position_m: [0.085, 0.0, 0.005] }\n";
+
+// the simulated device with the scene's scripted hand, on virtual or real time
+std::unique_ptr<device::SimDevice> device_for(const SceneModel& scene, bool virtual_time = true) {
+  device::SimDef sd;
+  sd.virtual_time = virtual_time;
+  sd.start_position = scene.def.run.hand.front().position_m;
+  auto dev = std::make_unique<device::SimDevice>(device::default_device_model(), sd);
+  dev->open();
+  dev->set_hand(cli::scripted_hand(scene.def.run));
+  return dev;
+}
+
+class Push : public ::testing::TestWithParam<double> {};
+
+TEST_P(Push, MomentumGainedEqualsTheImpulseTheHandReceived) {
+  const double step = GetParam();
+  const SceneModel scene =
+      scene_of(kBall, "{ gravity_m_s2: [0, 0, 0], step_s: " + std::to_string(step) + " }", kPush);
+  auto dev = device_for(scene);
+  EngineDef def = engine_def_for(scene);
+  Engine engine(scene, *dev, def);
+  ASSERT_EQ(engine.physics()->bodies().size(), 1u);
+  // sum the reaction of the force the hand got, tick by tick
+  const double T = 1.0 / def.haptic.rate_hz;
+  Eigen::Vector3d impulse = Eigen::Vector3d::Zero();
+  int contact_ticks = 0;
+  for (int k = 0; k < 1200; ++k) {
+    engine.run_for(T);
+    const HapticState& s = engine.haptic().state();
+    impulse -= s.force_W * T;
+    contact_ticks += s.in_contact ? 1 : 0;
+  }
+  engine.run_for(0.01);  // the last impulses reach the body
+  const BodyPose p = engine.physics()->pose(0);
+  const Eigen::Vector3d momentum = 0.1 * p.v_WB;
+  // the hand really pushed it
+  EXPECT_GT(contact_ticks, 20);
+  EXPECT_GT(impulse.x(), 1e-3);
+  EXPECT_GT(p.X_WB.translation().x(), 0.075);
+  EXPECT_LT((momentum - impulse).norm(), 0.01 * impulse.norm())
+      << "momentum " << momentum.transpose() << " impulse " << impulse.transpose();
+}
+
+INSTANTIATE_TEST_SUITE_P(DualRate, Push, ::testing::Values(1e-3, 2.5e-3));
+
+TEST(DualRate, AMovingBodyPushesTheHandBack) {
+  // the ball flies at the resting handle; the hand feels it arrive and push
+  const SceneModel scene = scene_of(kBall, "{ gravity_m_s2: [0, 0, 0] }",
+                                    "      - { t_s: 0.0, position_m: [0.045, 0.0, 0.005] }\n");
+  auto dev = device_for(scene);
+  Engine engine(scene, *dev, engine_def_for(scene));
+  engine.run_for(0.6);  // forces ramped in
+  engine.physics()->set_velocity(0, Eigen::Vector3d(-0.05, 0, 0), Eigen::Vector3d::Zero());
+  double min_fx = 0.0;
+  for (int k = 0; k < 600; ++k) {
+    engine.run_for(1e-3);
+    min_fx = std::min(min_fx, engine.haptic().state().force_W.x());
+  }
+  // the ball (0.07 - 0.01 - 0.045 = 15 mm away at 5 cm/s) arrives after 0.3 s
+  EXPECT_LT(min_fx, -0.2);
+  // and it was slowed by the hand: it no longer moves at -5 cm/s towards it
+  EXPECT_GT(engine.physics()->pose(0).v_WB.x(), -0.045);
+}
+
+// a 30 g box held in the gripper; gravity on
+const char* kPeg =
+    "  - name: peg\n    primitive: box\n    half_extent_m: [0.005, 0.005, 0.02]\n"
+    "    pose: { position_m: [0.045, 0.0, 0.005] }\n"
+    "    haptic: { stiffness_n_per_m: 1500 }\n"
+    "    body: { dynamic: true, mass_kg: 0.03, shape: box }\n";
+const char* kHold = "      - { t_s: 0.0, position_m: [0.045, 0.0, 0.005], gripper_force_n: 1.5 }\n";
+
+TEST(DualRate, GraspedBodyEnergyDoesNotGrowOverAMinute) {
+  const SceneModel scene = scene_of(kPeg, "{ step_s: 0.001 }", kHold);
+  auto dev = device_for(scene);
+  Engine engine(scene, *dev, engine_def_for(scene));
+  // the gripper closes on the peg within tens of milliseconds
+  engine.run_for(0.1);
+  ASSERT_EQ(engine.haptic().state().grasped_body, 0)
+      << "gripper " << engine.haptic().state().gripper_angle;
+  const PhysicsWorld& ph = *engine.physics();
+  auto kinetic = [&] {
+    const BodyPose p = ph.pose(0);
+    return 0.5 * 0.03 * p.v_WB.squaredNorm();
+  };
+  // settle, then watch the body's energy second by second
+  engine.run_for(2.0);
+  const double z_settled = ph.pose(0).X_WB.translation().z();
+  const double e_settled = ph.energy(0);
+  double max_kinetic_late = 0.0, max_drift = 0.0;
+  for (int s = 0; s < 58; ++s) {
+    for (int k = 0; k < 10; ++k) {
+      engine.run_for(0.1);
+      if (s >= 48) max_kinetic_late = std::max(max_kinetic_late, kinetic());
+    }
+    max_drift = std::max(max_drift, std::abs(ph.energy(0) - e_settled));
+  }
+  EXPECT_EQ(engine.haptic().state().grasped_body, 0);
+  // it hangs: sag from the coupling and the hand's grip only, no oscillation left
+  EXPECT_NEAR(ph.pose(0).X_WB.translation().z(), z_settled, 1e-3);
+  EXPECT_LT(max_kinetic_late, 1e-7) << "J";
+  // energy does not grow: it stays within 0.3 mJ of the settled value (m g 1 mm)
+  EXPECT_LT(max_drift, 3e-4);
+  // the fingers feel the peg: the gripper stopped short of closing fully
+  EXPECT_GT(engine.haptic().state().gripper_angle, 0.15);
+}
+
+TEST(DualRate, RecordingReplaysBitForBitFromVirtualTime) {
+  const std::string path = std::string(HAPTO_BINARY_DIR) + "/dual_rate_virtual.haptorec";
+  const SceneModel scene = scene_of(kBall, "{ gravity_m_s2: [0, 0, 0], step_s: 0.0025 }", kPush);
+  {
+    auto dev = device_for(scene);
+    Engine engine(scene, *dev, engine_def_for(scene));
+    engine.record(path, "test.yaml", "sim");
+    engine.run_for(1.0);
+  }
+  const Recording rec = read_recording(path);
+  ASSERT_EQ(rec.ticks.size(), 1000u);
+  EXPECT_EQ(rec.steps.size(), 400u);
+  EXPECT_FALSE(rec.truncated);
+  const ReplayResult r = replay(scene, rec, engine_def_for(scene));
+  EXPECT_EQ(r.ticks, 1000u);
+  EXPECT_EQ(r.mismatches, 0u) << "first at tick " << r.first_mismatch;
+  // and replay is not trivially equal: the recorded torques vary
+  double spread = 0.0;
+  for (const TickRecord& t : rec.ticks) spread = std::max(spread, t.sent.tau.norm());
+  EXPECT_GT(spread, 0.01);
+}
+
+TEST(DualRate, RecordingReplaysBitForBitFromARealTimeRun) {
+  const std::string path = std::string(HAPTO_BINARY_DIR) + "/dual_rate_realtime.haptorec";
+  const SceneModel scene = scene_of(kBall, "{ gravity_m_s2: [0, 0, 0] }", kPush);
+  {
+    auto dev = device_for(scene, /*virtual_time=*/false);
+    EngineDef def = engine_def_for(scene);
+    def.haptic.sched_fifo = false;
+    def.haptic.lock_memory = false;
+    Engine engine(scene, *dev, def);
+    engine.record(path, "test.yaml", "sim");
+    engine.start();
+    sleep_until_seconds(monotonic_seconds() + 0.8);
+    engine.stop();
+  }
+  const Recording rec = read_recording(path);
+  ASSERT_GT(rec.ticks.size(), 300u);
+  ASSERT_GT(rec.steps.size(), 100u);
+  const ReplayResult r = replay(scene, rec, engine_def_for(scene));
+  EXPECT_EQ(r.ticks, rec.ticks.size());
+  EXPECT_EQ(r.mismatches, 0u) << "first at tick " << r.first_mismatch << ", max difference "
+                              << r.max_torque_difference;
+}
+
+TEST(DualRate, ARecordingCutShortStillReads) {
+  const std::string path = std::string(HAPTO_BINARY_DIR) + "/dual_rate_cut.haptorec";
+  const SceneModel scene = scene_of(kBall, "{ gravity_m_s2: [0, 0, 0] }", kPush);
+  {
+    auto dev = device_for(scene);
+    Engine engine(scene, *dev, engine_def_for(scene));
+    engine.record(path, "test.yaml", "sim");
+    engine.run_for(0.2);
+  }
+  // cut the file inside its last record, as a kill would
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  ASSERT_NE(f, nullptr);
+  std::fseek(f, 0, SEEK_END);
+  const long size = std::ftell(f);
+  std::fclose(f);
+  ASSERT_EQ(truncate(path.c_str(), size - 7), 0);
+  const Recording rec = read_recording(path);
+  EXPECT_TRUE(rec.truncated);
+  EXPECT_GT(rec.ticks.size(), 150u);
+  // not a recording at all: a clear error naming the file
+  const std::string bad = std::string(HAPTO_BINARY_DIR) + "/dual_rate_bad.haptorec";
+  std::FILE* g = std::fopen(bad.c_str(), "wb");
+  std::fputs("hello", g);
+  std::fclose(g);
+  try {
+    read_recording(bad);
+    FAIL() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(bad), std::string::npos);
+  }
+}
+
+TEST(DualRate, StopRequestFadesTheForceOutOverTheRamp) {
+  // the hand leans 5 mm into a fixed box's face; a stop request mid-contact
+  const SceneModel scene = scene_of(
+      "  - name: block\n    primitive: box\n"
+      "    half_extent_m: [0.01, 0.02, 0.02]\n"
+      "    pose: { position_m: [0.07, 0.0, 0.005] }\n"
+      "    haptic: { stiffness_n_per_m: 800 }\n",
+      "{ gravity_m_s2: [0, 0, 0] }",
+      "      - { t_s: 0.0, position_m: [0.045, 0.0, 0.005] }\n"
+      "      - { t_s: 0.4, position_m: [0.065, 0.0, 0.005] }\n");
+  auto dev = device_for(scene);
+  EngineDef def = engine_def_for(scene);
+  Engine engine(scene, *dev, def);
+  engine.run_for(1.5);  // settled against the face
+  const double f0 = engine.haptic().state().force_W.norm();
+  ASSERT_GT(f0, 0.8);
+  engine.request_stop();
+  std::vector<double> scale, f;
+  for (int k = 0; k < 300; ++k) {
+    engine.run_for(1e-3);
+    scale.push_back(engine.haptic().state().force_scale);
+    f.push_back(engine.haptic().state().force_W.norm());
+  }
+  // the force's scale falls linearly over the 0.2 s ramp, never jumps, then the force is zero
+  EXPECT_NEAR(scale[0], 1.0, 0.01);
+  EXPECT_NEAR(scale[99], 0.5, 0.01);
+  for (std::size_t k = 1; k < scale.size(); ++k) {
+    EXPECT_LE(scale[k], scale[k - 1] + 1e-12);
+    EXPECT_LE(scale[k - 1] - scale[k], 0.0051);
+  }
+  EXPECT_EQ(f[205], 0.0);
+  EXPECT_TRUE(engine.stopped());
+  // gravity compensation fades out with the rest: nothing is pushed after a stop
+  EXPECT_EQ(dev->last_sent().tau.norm(), 0.0);
+}
+
+TEST(DualRate, StalledPhysicsThreadDoesNotStallTheHapticThread) {
+  const SceneModel scene = scene_of(kBall, "{ gravity_m_s2: [0, 0, 0] }", kPush);
+  auto dev = device_for(scene, false);
+  EngineDef def = engine_def_for(scene);
+  def.haptic.sched_fifo = false;
+  def.haptic.lock_memory = false;
+  Engine engine(scene, *dev, def);
+  engine.start();
+  sleep_until_seconds(monotonic_seconds() + 0.2);
+  engine.inject_physics_stall(0.5);
+  sleep_until_seconds(monotonic_seconds() + 0.05);
+  const std::uint64_t steps0 = engine.physics()->steps();
+  const double t0 = engine.haptic().state().t;
+  sleep_until_seconds(monotonic_seconds() + 0.3);
+  const std::uint64_t steps1 = engine.physics()->steps();
+  const double t1 = engine.haptic().state().t;
+  engine.stop();
+  // the physics thread stood still, the haptic clock went on (>= 0.2 of 0.3 s)
+  EXPECT_EQ(steps1, steps0);
+  EXPECT_GT(t1 - t0, 0.2);
+  EXPECT_GT(engine.counters().physics_dropped_steps, 300u);
+}
+
+TEST(MassProperties, MeshIntegralsMatchTheAnalyticSolids) {
+  // a box mesh: exact; an icosphere: within its faceting (level 4: < 1%)
+  const MassProperties box = mesh_mass_properties(
+      make_box(Eigen::Vector3d(0.01, 0.02, 0.03), Eigen::Vector3d(0.1, 0, 0)), 0.0, 1000.0);
+  PrimitiveDef pb;
+  pb.kind = ShapeKind::box;
+  pb.half_extent = Eigen::Vector3d(0.01, 0.02, 0.03);
+  const MassProperties box_a = primitive_mass_properties(pb, 0.0, 1000.0);
+  // (the mesh's vertices are single precision: 1e-6 relative)
+  EXPECT_NEAR(box.mass_kg, box_a.mass_kg, 1e-6 * box_a.mass_kg);
+  EXPECT_NEAR((box.X_OB.translation() - Eigen::Vector3d(0.1, 0, 0)).norm(), 0.0, 1e-7);
+  Eigen::Vector3d sorted_a = box_a.inertia_B;
+  std::sort(sorted_a.data(), sorted_a.data() + 3);
+  EXPECT_LT((box.inertia_B - sorted_a).norm(), 1e-5 * sorted_a.norm());
+  const MassProperties ball = mesh_mass_properties(make_icosphere(0.05, 4), 2.0, 0.0);
+  EXPECT_NEAR(ball.mass_kg, 2.0, 1e-12);
+  EXPECT_NEAR(ball.inertia_B.x(), 0.4 * 2.0 * 0.05 * 0.05, 0.01 * 0.4 * 2.0 * 0.05 * 0.05);
+  EXPECT_LT(ball.X_OB.translation().norm(), 1e-6);
+}
+
+}  // namespace
+}  // namespace hapto::engine
