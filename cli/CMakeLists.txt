@@ -1,11 +1,24 @@
 # the hapto command-line program and its report helpers (JSON, CSV, PNG plots)
+set(embedded_scene ${CMAKE_CURRENT_BINARY_DIR}/embedded_default_scene.cpp)
+add_custom_command(
+  OUTPUT ${embedded_scene}
+  COMMAND ${CMAKE_COMMAND} -DINPUT=${PROJECT_SOURCE_DIR}/scenes/default.yaml
+          -DOUTPUT=${embedded_scene} -DFUNCTION=hapto::cli::embedded_default_scene_yaml
+          -P ${PROJECT_SOURCE_DIR}/cmake/embed_text.cmake
+  DEPENDS ${PROJECT_SOURCE_DIR}/scenes/default.yaml ${PROJECT_SOURCE_DIR}/cmake/embed_text.cmake
+  COMMENT "Embedding scenes/default.yaml")
 add_library(hapto_cli STATIC
+  ${embedded_scene}
   args.cpp
   capture_command.cpp
   device_commands.cpp
   eval_commands.cpp
   main_job.cpp
   passivity_command.cpp
+  replay_command.cpp
+  run_command.cpp
+  run_trace.cpp
+  scene_frames.cpp
   plot_map.cpp
   scene_commands.cpp
   scene_run.cpp

@@ -10,6 +10,7 @@
 #include "cli/eval_commands.hpp"
 #include "cli/main_job.hpp"
 #include "cli/passivity_command.hpp"
+#include "cli/run_command.hpp"
 #include "cli/scene_commands.hpp"
 #include "cli/touch_command.hpp"
 #include "hapto/device/yaml_reader.hpp"
@@ -20,9 +21,11 @@ const char* kUsage =
     "usage: hapto [COMMAND] [flags]\n"
     "\n"
     "commands:\n"
-    "  (none)          the main job: the device report of the embedded default model and\n"
-    "                  the three section V experiments on the simulated device, into\n"
-    "                  hapto-out/ (--out DIR, --quick for a smoke run, --json)\n"
+    "  run [SCENE]     the main job: a scene (default: the embedded scenes/default.yaml)\n"
+    "                  on the dual-rate engine, into hapto-out/run (also with no command)\n"
+    "  replay FILE     play a recording back through the engine, compare bit for bit\n"
+    "  evaluate        the device report of the embedded default model and the three\n"
+    "                  section V experiments on the simulated device (--quick, --json)\n"
     "  device report   workspace, kinematics checks, gravity models, capability\n"
     "  device fk       forward kinematics for joint angles\n"
     "  device ik       inverse kinematics for a position\n"
@@ -43,8 +46,11 @@ int main(int argc, char** argv) {
       std::cout << kUsage;
       return 0;
     }
-    if (words.empty() || words[0].rfind("--", 0) == 0) return hapto::cli::run_main_job(words);
+    if (words.empty() || words[0].rfind("--", 0) == 0) return hapto::cli::run_run_command(words);
     const std::vector<std::string> rest(words.begin() + 1, words.end());
+    if (words[0] == "run") return hapto::cli::run_run_command(rest);
+    if (words[0] == "replay") return hapto::cli::run_replay_command(rest);
+    if (words[0] == "evaluate") return hapto::cli::run_main_job(rest);
     if (words[0] == "device") return hapto::cli::run_device_command(rest);
     if (words[0] == "eval") return hapto::cli::run_eval_command(rest);
     if (words[0] == "touch") return hapto::cli::run_touch_command(rest);

@@ -45,11 +45,33 @@ render::Geometry decimated(render::Geometry g, std::size_t triangles) {
   return g;
 }
 
-render::RenderModelDef render_model_for(const engine::SceneModel& scene) {
+render::RenderModelDef render_model_for(const engine::SceneModel& scene,
+                                        std::vector<int>* scene_object_of) {
   render::RenderModelDef def;
   const engine::SceneDef& s = scene.def;
+  if (scene_object_of) scene_object_of->clear();
   for (std::size_t i = 0; i < s.objects.size(); ++i) {
     const engine::ObjectDef& o = s.objects[i];
+    if (o.source == engine::ObjectDef::Source::primitive && o.body.dynamic &&
+        o.primitive.kind != engine::ShapeKind::plane) {
+      // a moving primitive is an object (its pose changes per frame), not a fixture
+      render::MeshDef mesh;
+      mesh.name = o.name;
+      mesh.color = colour(o.display.colour);
+      const engine::PrimitiveDef& p = o.primitive;
+      mesh.geometry = p.kind == engine::ShapeKind::sphere ? render::make_uv_sphere(p.radius)
+                      : p.kind == engine::ShapeKind::box
+                          ? render::make_box(p.half_extent)
+                          : render::make_capsule(p.radius, p.half_length);
+      render::ObjectDef obj;
+      obj.name = o.name;
+      obj.mesh = static_cast<int>(def.meshes.size());
+      obj.pose = o.X_WO;
+      def.meshes.push_back(std::move(mesh));
+      def.objects.push_back(obj);
+      if (scene_object_of) scene_object_of->push_back(static_cast<int>(i));
+      continue;
+    }
     if (o.source == engine::ObjectDef::Source::primitive) {
       // static primitives are fixtures; a plane is drawn as a 0.5 m square
       render::PrimitiveDef p;
@@ -113,6 +135,7 @@ render::RenderModelDef render_model_for(const engine::SceneModel& scene) {
     obj.pose = o.X_WO;
     def.meshes.push_back(std::move(mesh));
     def.objects.push_back(obj);
+    if (scene_object_of) scene_object_of->push_back(static_cast<int>(i));
   }
   for (const engine::WallDef& w : s.walls) {
     render::WallDef rw;

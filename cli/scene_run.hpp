@@ -12,8 +12,11 @@
 
 namespace hapto::cli {
 
-// what the renderer draws of a compiled scene (meshes, primitives, walls, cameras, lights)
-render::RenderModelDef render_model_for(const engine::SceneModel& scene);
+// what the renderer draws of a compiled scene (meshes, primitives, walls, cameras, lights);
+// scene_object_of (optional) gets the scene object each render object shows (moving
+// bodies are render objects, so a snapshot can pose them)
+render::RenderModelDef render_model_for(const engine::SceneModel& scene,
+                                        std::vector<int>* scene_object_of = nullptr);
 
 // a display copy with about `triangles` triangles (meshoptimizer); the haptic mesh is
 // untouched, so what the hand feels does not change

@@ -75,6 +75,11 @@ bool SimDevice::read(JointSample& s) noexcept {
 
   // real time: catch the plant up with the monotonic clock
   if (!def_.virtual_time) {
+    // the clock starts at the first read, not at open(): set-up time is not simulated
+    if (!clock_started_) {
+      wall_start_s_ = monotonic_s() - plant_.time();
+      clock_started_ = true;
+    }
     const double h = 1.0 / def_.internal_rate_hz;
     const double now = monotonic_s() - wall_start_s_;
     const JointCommand& cmd = last_sent();

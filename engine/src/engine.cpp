@@ -76,11 +76,19 @@ void Engine::physics_step() noexcept {
   step_time_->record(monotonic_seconds() - t0);
 }
 
+void Engine::take_haptic_state() noexcept {
+  if (!loop_->mailbox().read(haptic_state_) || !trace_) return;
+  try {
+    trace_(haptic_state_);
+  } catch (...) {
+    // a failing trace (out of memory) must not stop the run
+  }
+}
+
 void Engine::maybe_frame(double t) noexcept {
   if (def_.frame_rate_hz <= 0.0 || t + 1e-12 < next_frame_t_) return;
   next_frame_t_ += 1.0 / def_.frame_rate_hz;
   if (next_frame_t_ <= t) next_frame_t_ = t + 1.0 / def_.frame_rate_hz;  // fell behind
-  loop_->mailbox().read(haptic_state_);
   FrameInput in;
   in.frame = counters_.frames++;
   in.t = t;
@@ -107,6 +115,7 @@ void Engine::run_for(double seconds) {
     loop_->tick();
     device_.advance(T);
     t_virtual_ += T;
+    take_haptic_state();
     while (physics_ && physics_->time() + def_.physics.step_s <= t_virtual_ + 1e-9) {
       physics_step();
     }
@@ -136,10 +145,17 @@ void Engine::physics_thread() noexcept {
       due = 1;
       next = now;
     }
+    take_haptic_state();
     for (int i = 0; i < due && physics_; ++i) physics_step();
     next += due * h;
     maybe_frame(monotonic_seconds() - t0);
     drain_recording();
+  }
+  if (frame_thread_end_) {
+    try {
+      frame_thread_end_();
+    } catch (...) {
+    }
   }
 }
 

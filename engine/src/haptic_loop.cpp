@@ -178,6 +178,7 @@ void HapticLoop::tick() noexcept {
   state_.t = sample_.t;
   state_.tick = counters_.ticks;
   state_.tool_W = p_W;
+  state_.tool_v_W = v_W;
   state_.proxy_W = proxy_.position;
   state_.force_W = map.rotation * F_D;
   state_.tau = device_.last_sent().tau;

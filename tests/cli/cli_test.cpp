@@ -130,10 +130,10 @@ TEST(Cli, BadModelFileNamesFileLineAndField) {
   EXPECT_NE(r.out.find("geometry.rod_length_m"), std::string::npos) << r.out;
 }
 
-TEST(Cli, MainJobWritesTheReportAndTheExperiments) {
+TEST(Cli, EvaluateWritesTheReportAndTheExperiments) {
   const std::filesystem::path dir = std::filesystem::temp_directory_path() / "hapto_main_job";
   std::filesystem::remove_all(dir);
-  const Result r = run("--quick --json --out " + dir.string());
+  const Result r = run("evaluate --quick --json --out " + dir.string());
   ASSERT_EQ(r.status, 0) << r.out;
   for (const char* f :
        {"device-report/trajectory.csv", "device-report/fig6_reference_torques.png",

@@ -67,6 +67,7 @@ class SimDevice final : public Device {
   bool open_ = false;
   std::uint32_t sequence_ = 0;
   double wall_start_s_ = 0.0;
+  bool clock_started_ = false;
   // velocity estimate from quantized angles between reads
   Eigen::Vector3d last_alpha_q_ = Eigen::Vector3d::Zero();
   double last_read_t_ = -1.0;

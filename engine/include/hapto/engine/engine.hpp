@@ -61,6 +61,11 @@ class Engine {
 
   // called on the physics/graphics thread (or the virtual-time thread) per frame
   void set_frame_sink(FrameSink sink) { sink_ = std::move(sink); }
+  // called there when the physics/graphics thread ends (release its GL context)
+  void set_frame_thread_end(std::function<void()> end) { frame_thread_end_ = std::move(end); }
+  // called with every haptic state the other thread sees: each tick in virtual time, at
+  // the physics rate in real time (for traces; it runs off the haptic thread)
+  void set_trace_sink(std::function<void(const HapticState&)> sink) { trace_ = std::move(sink); }
   // record the run (ticks, steps) into a file drained by the engine
   void record(const std::string& path, const std::string& scene_file,
               const std::string& device_name);
@@ -90,6 +95,7 @@ class Engine {
  private:
   void physics_step() noexcept;  // one step: impulses in, step, poses out
   void maybe_frame(double t) noexcept;
+  void take_haptic_state() noexcept;  // newest state from the mailbox, to the trace
   void physics_thread() noexcept;
   void drain_recording() noexcept;
 
@@ -102,6 +108,8 @@ class Engine {
   std::unique_ptr<Recorder> recorder_;
   std::string recording_error_;
   FrameSink sink_;
+  std::function<void()> frame_thread_end_;
+  std::function<void(const HapticState&)> trace_;
   EngineCounters counters_;
   // physics-thread state
   BodyImpulses impulses_;

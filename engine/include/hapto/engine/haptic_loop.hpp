@@ -68,6 +68,7 @@ struct HapticState {
   double t = 0.0;
   std::uint64_t tick = 0;
   Eigen::Vector3d tool_W = Eigen::Vector3d::Zero();
+  Eigen::Vector3d tool_v_W = Eigen::Vector3d::Zero();  // [m/s]
   Eigen::Vector3d proxy_W = Eigen::Vector3d::Zero();
   Eigen::Vector3d force_W = Eigen::Vector3d::Zero();  // on the hand [N]
   Eigen::Vector3d tau = Eigen::Vector3d::Zero();      // commanded joint torques [N m]
@@ -121,6 +122,8 @@ class HapticLoop {
   const DurationHistogram& compute_time() const noexcept { return compute_; }
   const DurationHistogram& period() const noexcept { return period_; }
   const HapticState& state() const noexcept { return state_; }
+  // device time of the first tick (-1 before it) [s]
+  double first_tick_time() const noexcept { return t_start_; }
   const ProxyState& proxy() const noexcept { return proxy_; }
   const RealtimeReport& realtime() const noexcept { return rt_; }
   // the haptic thread's own copy of the world (bodies move in it)

@@ -1,0 +1,61 @@
+// replay_command.cpp: `hapto replay FILE`: a recording through the engine, bit for bit.
+#include <filesystem>
+#include <iostream>
+
+#include "cli/args.hpp"
+#include "cli/json.hpp"
+#include "cli/run_command.hpp"
+#include "hapto/engine/replay.hpp"
+
+namespace hapto::cli {
+
+int run_replay_command(const std::vector<std::string>& argv) {
+  Args args("replay", argv,
+            {{"--scene", "FILE", "the scene (default: the one named in the recording)"},
+             {"--json", "", "print one JSON object on stdout"}},
+            1);
+  if (args.help()) {
+    std::cout << args.usage(
+        "hapto replay FILE: plays a recording (hapto run --record FILE) back through the\n"
+        "engine in virtual time and compares every command with the recorded one, bit for\n"
+        "bit. Exit status 0 when all match, 1 when any differs.");
+    return 0;
+  }
+  if (args.positional().empty()) throw UsageError("replay: which recording? (hapto replay FILE)");
+  const engine::Recording rec = engine::read_recording(args.positional()[0]);
+  // the scene: as given, else the recording's (the embedded default when it is not a file)
+  const std::string scene_file = args.text("--scene", rec.header.scene);
+  const bool embedded = !args.has("--scene") && rec.header.scene == "scenes/default.yaml" &&
+                        !std::filesystem::exists(scene_file);
+  const engine::SceneModel scene =
+      embedded ? engine::compile_scene(engine::parse_scene_text(embedded_default_scene_yaml(),
+                                                                "scenes/default.yaml (embedded)"))
+               : engine::load_scene(scene_file);
+  const engine::ReplayResult r = engine::replay(scene, rec, engine::engine_def_for(scene));
+  Json j;
+  j.begin_object();
+  j.value("recording", args.positional()[0]);
+  j.value("scene", scene_file);
+  j.value("device", rec.header.device);
+  j.value("ticks", static_cast<long long>(r.ticks));
+  j.value("physics_steps", static_cast<long long>(r.steps));
+  j.value("mismatches", static_cast<long long>(r.mismatches));
+  j.value("first_mismatch_tick", static_cast<long long>(r.first_mismatch));
+  j.value("max_torque_difference_nm", r.max_torque_difference);
+  j.value("truncated", rec.truncated);
+  j.value("bit_for_bit", r.mismatches == 0);
+  j.end_object();
+  if (args.has("--json")) {
+    std::cout << j.str() << "\n";
+  } else {
+    std::cout << "hapto replay: " << r.ticks << " ticks, " << r.steps << " physics steps: "
+              << (r.mismatches == 0
+                      ? "every command identical, bit for bit"
+                      : std::to_string(r.mismatches) + " commands differ (first at tick " +
+                            std::to_string(r.first_mismatch) + ")")
+              << (rec.truncated ? " (the recording was cut short)" : "") << "\n";
+  }
+  return r.mismatches == 0 ? 0 : 1;
+}
+
+}  // namespace hapto::cli

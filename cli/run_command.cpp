@@ -1,0 +1,254 @@
+// run_command.cpp: a scene on the dual-rate engine, with frames, trace and summary.
+//
+// With the simulated device the run is in virtual time unless --realtime (two threads
+// on the wall clock, as with a real device). SIGINT or SIGTERM fades the force out,
+// then everything written so far is closed and the summary is still written.
+#include "cli/run_command.hpp"
+
+#include <unistd.h>
+
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+
+#include "cli/args.hpp"
+#include "cli/json.hpp"
+#include "cli/report_files.hpp"
+#include "cli/run_trace.hpp"
+#include "cli/scene_frames.hpp"
+#include "cli/scene_run.hpp"
+#include "hapto/device/clock.hpp"
+#include "hapto/device/model_io.hpp"
+#include "hapto/device/sim_device.hpp"
+#include "hapto/engine/engine.hpp"
+
+namespace hapto::cli {
+
+namespace {
+
+// the one piece of process-wide state: a signal asked for a stop
+volatile std::sig_atomic_t g_stop_signal = 0;
+extern "C" void on_stop_signal(int sig) { g_stop_signal = sig; }
+
+struct SignalGuard {
+  struct sigaction old_int {
+  }, old_term{};
+  SignalGuard() {
+    g_stop_signal = 0;
+    struct sigaction sa {};
+    sa.sa_handler = on_stop_signal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, &old_int);
+    sigaction(SIGTERM, &sa, &old_term);
+  }
+  ~SignalGuard() {
+    sigaction(SIGINT, &old_int, nullptr);
+    sigaction(SIGTERM, &old_term, nullptr);
+  }
+};
+
+void progress(double done, double total) {
+  if (!isatty(2) || total <= 0.0) return;
+  const int width = 40;
+  const int filled = static_cast<int>(width * std::min(1.0, done / total));
+  std::fprintf(stderr, "\r[%.*s%*s] %5.1f s / %.1f s", filled,
+               "########################################", width - filled, "", done, total);
+  std::fflush(stderr);
+}
+
+std::unique_ptr<device::Device> make_device(const engine::SceneModel& scene,
+                                            const std::string& name, bool realtime) {
+  if (name == "sim" || name.rfind("sim:", 0) == 0) {
+    device::DeviceModel model =
+        name == "sim" ? device::default_device_model() : device::load_device_model(name.substr(4));
+    device::SimDef sd;
+    sd.virtual_time = !realtime;
+    if (!scene.def.run.hand.empty()) sd.start_position = scene.def.run.hand.front().position_m;
+    auto dev = std::make_unique<device::SimDevice>(std::move(model), sd);
+    dev->open();
+    dev->set_hand(scripted_hand(scene.def.run));
+    return dev;
+  }
+  auto dev = device::open_device(name);
+  dev->open();
+  return dev;
+}
+
+}  // namespace
+
+int run_run_command(const std::vector<std::string>& argv) {
+  Args args("run", argv,
+            {{"--duration", "S", "seconds to run (default: the scene's; a real device: until ^C)"},
+             {"--device", "NAME", "sim, sim:MODEL.yaml or serial:PATH (default: the scene's)"},
+             {"--realtime", "", "run on the wall clock, two threads (a real device always does)"},
+             {"--virtual-time", "", "run the simulated device on virtual time (the default)"},
+             {"--out", "DIR", "output folder (default hapto-out/run)"},
+             {"--record", "FILE", "record the run for replay (hapto replay)"},
+             {"--size", "WxH", "frame size (default 640x480)"},
+             {"--no-frames", "", "run without rendering"},
+             {"--json", "", "print the summary as one JSON object on stdout"}},
+            1);
+  if (args.help()) {
+    std::cout << args.usage(
+        "hapto run [SCENE]: the scene on the dual-rate engine: the haptic loop at its rate\n"
+        "beside Bullet and frames. No SCENE: the embedded scenes/default.yaml. Writes frames/,\n"
+        "trace.csv, force.png, position.png and summary.json into the output folder.");
+    return 0;
+  }
+  // the scene, the device, the mode
+  const bool have_scene = !args.positional().empty();
+  const std::string scene_file = have_scene ? args.positional()[0] : "scenes/default.yaml";
+  const engine::SceneModel scene =
+      have_scene ? engine::load_scene(scene_file)
+                 : engine::compile_scene(engine::parse_scene_text(
+                       embedded_default_scene_yaml(), "scenes/default.yaml (embedded)"));
+  const std::string device_name = args.text("--device", scene.def.device);
+  const bool simulated = device_name == "sim" || device_name.rfind("sim:", 0) == 0;
+  if (args.has("--realtime") && args.has("--virtual-time")) {
+    throw UsageError("--realtime and --virtual-time: choose one");
+  }
+  if (!simulated && args.has("--virtual-time")) {
+    throw UsageError("--virtual-time: only the simulated device runs on virtual time");
+  }
+  const bool realtime = !simulated || args.has("--realtime");
+  const double duration = args.number("--duration", simulated ? scene.def.run.duration_s : 0.0);
+  if (!(duration >= 0.0 && duration <= 86400.0) || (simulated && duration <= 0.0)) {
+    throw UsageError("--duration: expected 0 < S <= 86400 seconds");
+  }
+  int width = 640, height = 480;
+  if (args.has("--size")) {
+    const std::string s = args.text("--size");
+    if (std::sscanf(s.c_str(), "%dx%d", &width, &height) != 2 || width < 16 || height < 16 ||
+        width > 7680 || height > 4320) {
+      throw UsageError("--size: expected WxH between 16x16 and 7680x4320, got '" + s + "'");
+    }
+  }
+  const std::string out = args.text("--out", "hapto-out/run");
+  std::filesystem::create_directories(out);
+
+  // the engine, its frames and its trace
+  auto device = make_device(scene, device_name, realtime);
+  engine::EngineDef def = engine::engine_def_for(scene);
+  if (args.has("--no-frames")) def.frame_rate_hz = 0.0;
+  engine::Engine engine(scene, *device, def);
+  if (args.has("--record")) engine.record(args.text("--record"), scene_file, device_name);
+  SceneFramesDef fd;
+  fd.folder = (std::filesystem::path(out) / "frames").string();
+  fd.width = width;
+  fd.height = height;
+  SceneFrames frames(scene, fd);
+  if (def.frame_rate_hz > 0.0) {
+    engine.set_frame_sink([&frames](const engine::FrameInput& in) { frames.frame(in); });
+    engine.set_frame_thread_end([&frames] { frames.finish(); });
+  }
+  RunTrace trace(static_cast<std::size_t>(std::min(duration, 600.0) * def.haptic.rate_hz) + 16);
+  engine.set_trace_sink([&trace](const engine::HapticState& s) { trace.add(s); });
+
+  // run until the duration or a signal; a stop fades the force out first
+  SignalGuard signals;
+  double t0 = monotonic_seconds();
+  double ran = 0.0;
+  if (!realtime) {
+    const double chunk = 0.05;
+    while (ran < duration - 1e-9 && !g_stop_signal) {
+      const double step = std::min(chunk, duration - ran);
+      engine.run_for(step);
+      ran += step;
+      progress(ran, duration);
+    }
+    if (g_stop_signal) {
+      engine.request_stop();
+      for (int k = 0; k < 100 && !engine.stopped(); ++k) engine.run_for(0.01);
+    }
+    frames.finish();
+  } else {
+    engine.start();
+    t0 = monotonic_seconds();  // the loop runs from here (start() sets up memory locking first)
+    while (!g_stop_signal && (duration <= 0.0 || monotonic_seconds() - t0 < duration)) {
+      sleep_until_seconds(monotonic_seconds() + 0.02);
+      progress(monotonic_seconds() - t0, duration);
+    }
+    engine.stop();
+    ran = monotonic_seconds() - t0;
+  }
+  if (isatty(2)) std::fprintf(stderr, "\n");
+  const double wall_s = monotonic_seconds() - t0;
+
+  // files: the trace and its plots, then the summary (each written whole or not at all)
+  std::string files_error;
+  try {
+    trace.write_files(out);
+  } catch (const std::exception& e) {
+    files_error = e.what();
+  }
+  const engine::HapticLoop& loop = engine.haptic();
+  const engine::LoopCounters& c = loop.counters();
+  // ticks per second of device time, from the loop's own clock
+  const double device_time = loop.state().t - loop.first_tick_time();
+  const double haptic_rate =
+      device_time > 0.0 && c.ticks > 1 ? static_cast<double>(c.ticks - 1) / device_time : 0.0;
+  Json j;
+  j.begin_object();
+  j.value("scene", scene_file);
+  j.value("device", device_name);
+  j.value("mode", realtime ? "realtime" : "virtual-time");
+  j.value("duration_s", realtime ? ran : duration);
+  j.value("wall_time_s", wall_s);
+  j.value("haptic_rate_hz", haptic_rate);
+  j.value("ticks", static_cast<long long>(c.ticks));
+  j.value("tick_us_p50", 1e6 * loop.compute_time().quantile(0.5));
+  j.value("tick_us_p99", 1e6 * loop.compute_time().quantile(0.99));
+  j.value("tick_us_p99_9", 1e6 * loop.compute_time().quantile(0.999));
+  j.value("tick_us_max", 1e6 * loop.compute_time().max());
+  j.value("period_us_p99", 1e6 * loop.period().quantile(0.99));
+  j.value("missed_deadlines", static_cast<long long>(c.missed_deadlines));
+  j.value("watchdog_events", static_cast<long long>(c.watchdog_events));
+  j.value("max_force_n", trace.max_force_n());
+  j.value("energy_into_hand_j", trace.energy_into_hand_j());
+  j.value("frames_rendered", frames.frames_written());
+  j.value("physics_steps", static_cast<long long>(engine.counters().physics_steps));
+  j.value("physics_step_us_p50", 1e6 * engine.physics_step_time().quantile(0.5));
+  j.value("physics_step_us_p99", 1e6 * engine.physics_step_time().quantile(0.99));
+  j.value("dynamic_bodies",
+          static_cast<long long>(engine.physics() ? engine.physics()->bodies().size() : 0));
+  j.value("renderer", frames.renderer_name());
+  if (frames.error()) j.value("frames_error", *frames.error());
+  if (engine.recorder()) j.value("recording", engine.recorder()->path());
+  if (!engine.recording_error().empty()) j.value("recording_error", engine.recording_error());
+  if (!files_error.empty()) j.value("files_error", files_error);
+  j.value("stopped_by_signal", g_stop_signal != 0);
+  j.value("out_dir", out);
+  j.end_object();
+  std::string summary_error;
+  try {
+    write_file_atomic((std::filesystem::path(out) / "summary.json").string(), j.str() + "\n");
+  } catch (const std::exception& e) {
+    summary_error = e.what();
+  }
+  if (args.has("--json")) {
+    std::cout << j.str() << "\n";
+  } else {
+    std::printf(
+        "hapto run: %s on %s (%s), %.2f s: %llu ticks at %.0f Hz, tick p50 %.1f us "
+        "p99 %.1f us max %.1f us; %llu missed deadlines, %llu watchdog events; max force "
+        "%.2f N; %d frames, %llu physics steps -> %s\n",
+        scene_file.c_str(), device_name.c_str(), realtime ? "real time" : "virtual time",
+        realtime ? ran : duration, static_cast<unsigned long long>(c.ticks), haptic_rate,
+        1e6 * loop.compute_time().quantile(0.5), 1e6 * loop.compute_time().quantile(0.99),
+        1e6 * loop.compute_time().max(), static_cast<unsigned long long>(c.missed_deadlines),
+        static_cast<unsigned long long>(c.watchdog_events), trace.max_force_n(),
+        frames.frames_written(), static_cast<unsigned long long>(engine.counters().physics_steps),
+        out.c_str());
+  }
+  for (const std::string* e :
+       {static_cast<const std::string*>(&files_error),
+        static_cast<const std::string*>(&summary_error), &engine.recording_error()}) {
+    if (!e->empty()) std::fprintf(stderr, "hapto run: %s\n", e->c_str());
+  }
+  if (frames.error()) std::fprintf(stderr, "hapto run: %s\n", frames.error()->c_str());
+  return files_error.empty() && summary_error.empty() ? 0 : 4;
+}
+
+}  // namespace hapto::cli

@@ -1,0 +1,191 @@
+// run_test.cpp: `hapto run`, the main job, as a user and a signal see it.
+//
+// Properties: the default run writes frames, trace, plots and a summary with the stable
+// keys, at the haptic rate in virtual time; SIGINT or SIGTERM at a random (seeded)
+// moment of a real-time run stops it within a second: the force fades to zero, the
+// recording is readable and replays bit for bit, the summary is written; with no EGL
+// vendor the run goes on without frames; a recording to a full disk fails cleanly and
+// the run goes on.
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <string>
+#include <thread>
+
+#include <gtest/gtest.h>
+
+#include "cli/run_command.hpp"
+#include "hapto/engine/recording.hpp"
+#include "hapto/engine/replay.hpp"
+
+extern char** environ;
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int status = -1;
+  std::string out;
+};
+
+Result run(const std::string& args, const std::string& env = "") {
+  const std::string cmd =
+      env + " " + std::string(HAPTO_BINARY_DIR) + "/bin/hapto " + args + " 2>&1";
+  Result r;
+  FILE* p = popen(cmd.c_str(), "r");
+  if (p == nullptr) return r;
+  std::array<char, 4096> buf{};
+  std::size_t n = 0;
+  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
+  const int st = pclose(p);
+  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return r;
+}
+
+std::string read_file(const fs::path& p) {
+  std::ifstream f(p);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+double json_number(const std::string& json, const std::string& key) {
+  const std::size_t at = json.find("\"" + key + "\": ");
+  if (at == std::string::npos) return -1e300;
+  return std::stod(json.substr(at + key.size() + 4));
+}
+
+TEST(MainJob, DefaultRunWritesFramesTraceAndSummary) {
+  const fs::path dir = fs::temp_directory_path() / "hapto_run_default";
+  fs::remove_all(dir);
+  const Result r = run("run --duration 1 --json --size 160x120 --out " + dir.string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  for (const char* key : {"haptic_rate_hz", "tick_us_p50", "tick_us_p99", "tick_us_p99_9",
+                          "tick_us_max", "missed_deadlines", "watchdog_events", "max_force_n",
+                          "frames_rendered", "physics_steps", "out_dir"}) {
+    EXPECT_NE(r.out.find(std::string("\"") + key + "\""), std::string::npos) << key;
+  }
+  EXPECT_DOUBLE_EQ(json_number(r.out, "haptic_rate_hz"), 1000.0);
+  EXPECT_EQ(json_number(r.out, "physics_steps"), 1000.0);
+  EXPECT_NEAR(json_number(r.out, "frames_rendered"), 30.0, 1.0);
+  EXPECT_EQ(json_number(r.out, "watchdog_events"), 0.0);
+  // the files: frames, a trace row per tick, the plots, the summary as printed
+  EXPECT_GE(std::distance(fs::directory_iterator(dir / "frames"), fs::directory_iterator{}), 29);
+  std::ifstream csv(dir / "trace.csv");
+  int rows = -1;
+  for (std::string line; std::getline(csv, line);) ++rows;
+  EXPECT_EQ(rows, 1000);
+  EXPECT_GT(fs::file_size(dir / "force.png"), 1000u);
+  EXPECT_GT(fs::file_size(dir / "position.png"), 1000u);
+  EXPECT_NE(read_file(dir / "summary.json").find("\"physics_steps\": 1000"), std::string::npos);
+}
+
+// spawn hapto with args; returns the pid
+pid_t spawn(const std::vector<std::string>& args) {
+  std::vector<std::string> all{std::string(HAPTO_BINARY_DIR) + "/bin/hapto"};
+  all.insert(all.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (std::string& a : all) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
+  pid_t pid = -1;
+  posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  return pid;
+}
+
+// wait up to `seconds` for pid; its exit status, or -1 (killed after the wait)
+int wait_for(pid_t pid, double seconds) {
+  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  while (std::chrono::steady_clock::now() < until) {
+    int st = 0;
+    if (waitpid(pid, &st, WNOHANG) == pid) return WIFEXITED(st) ? WEXITSTATUS(st) : -2;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  kill(pid, SIGKILL);
+  waitpid(pid, nullptr, 0);
+  return -1;
+}
+
+TEST(MainJob, SignalsStopARealTimeRunCleanlyAtRandomMoments) {
+  std::mt19937 rng(20261213);
+  std::uniform_real_distribution<double> when(0.3, 1.5);
+  int k = 0;
+  for (int sig : {SIGINT, SIGTERM}) {
+    const fs::path dir = fs::temp_directory_path() / ("hapto_run_signal_" + std::to_string(k++));
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    const std::string rec = (dir / "run.haptorec").string();
+    const pid_t pid = spawn({"run", "--realtime", "--duration", "60", "--no-frames", "--out",
+                             dir.string(), "--record", rec});
+    ASSERT_GT(pid, 0);
+    const double delay = when(rng);
+    std::this_thread::sleep_for(std::chrono::duration<double>(delay));
+    kill(pid, sig);
+    // it stops within a second (the 0.2 s fade, the files), exit status 0
+    EXPECT_EQ(wait_for(pid, 3.0), 0) << "signal " << sig << " after " << delay << " s";
+    const std::string summary = read_file(dir / "summary.json");
+    EXPECT_NE(summary.find("\"stopped_by_signal\": true"), std::string::npos) << summary;
+    // the recording reads, ends with zero torque, and replays bit for bit
+    const hapto::engine::Recording r = hapto::engine::read_recording(rec);
+    ASSERT_GT(r.ticks.size(), 100u);
+    EXPECT_EQ(r.ticks.back().sent.tau.norm(), 0.0);
+    EXPECT_TRUE(r.ticks.back().flags & hapto::engine::kRecordRampDown);
+    const hapto::engine::SceneModel scene = hapto::engine::compile_scene(
+        hapto::engine::parse_scene_text(hapto::cli::embedded_default_scene_yaml(), "default.yaml"));
+    const hapto::engine::ReplayResult rr =
+        hapto::engine::replay(scene, r, hapto::engine::engine_def_for(scene));
+    EXPECT_EQ(rr.mismatches, 0u) << "first at tick " << rr.first_mismatch;
+    // and the CLI says so too
+    EXPECT_EQ(run("replay " + rec).status, 0);
+  }
+}
+
+TEST(MainJob, WithoutAnEglVendorTheRunGoesOnWithoutFrames) {
+  const fs::path dir = fs::temp_directory_path() / "hapto_run_no_egl";
+  fs::remove_all(dir);
+  const Result r = run("run --duration 0.5 --json --out " + dir.string(),
+                       "__EGL_VENDOR_LIBRARY_FILENAMES=/nonexistent.json");
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_EQ(json_number(r.out, "frames_rendered"), 0.0);
+  EXPECT_NE(r.out.find("frames_error"), std::string::npos) << r.out;
+  EXPECT_EQ(json_number(r.out, "physics_steps"), 500.0);
+  EXPECT_GT(json_number(r.out, "max_force_n"), -1.0);
+}
+
+TEST(MainJob, ARecordingToAFullDiskFailsCleanlyAndTheRunGoesOn) {
+  const fs::path dir = fs::temp_directory_path() / "hapto_run_full_disk";
+  fs::remove_all(dir);
+  const Result r =
+      run("run --duration 0.5 --no-frames --json --record /dev/full --out " + dir.string());
+  EXPECT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("\"recording_error\": \"/dev/full: writing the recording failed"),
+            std::string::npos)
+      << r.out;
+  EXPECT_EQ(json_number(r.out, "physics_steps"), 500.0);
+  EXPECT_GT(fs::file_size(dir / "trace.csv"), 1000u);
+}
+
+TEST(MainJob, BadFlagsAndAMissingSceneAreRefusedWithTheirNames) {
+  EXPECT_EQ(run("run --duration -1").status, 2);
+  EXPECT_EQ(run("run --realtime --virtual-time").status, 2);
+  const Result r = run("run /nonexistent/scene.yaml");
+  EXPECT_EQ(r.status, 3);
+  EXPECT_NE(r.out.find("/nonexistent/scene.yaml"), std::string::npos) << r.out;
+  EXPECT_EQ(run("replay /nonexistent.haptorec").status, 4);
+}
+
+}  // namespace
