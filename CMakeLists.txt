@@ -43,6 +43,8 @@ add_subdirectory(cli)
 if(HAPTO_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+  # the examples are built with the tests and run as tests
+  add_subdirectory(examples)
 endif()
 if(HAPTO_BUILD_BENCH)
   find_package(benchmark REQUIRED)
@@ -59,3 +61,9 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/haptoConfigVersion.
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/haptoConfig.cmake
               ${CMAKE_CURRENT_BINARY_DIR}/haptoConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/hapto)
+
+# libFuzzer targets (clang only; scripts/fuzz.sh builds and runs them in build-fuzz/)
+option(HAPTO_BUILD_FUZZ "Build the libFuzzer targets in fuzz/ (clang only)" OFF)
+if(HAPTO_BUILD_FUZZ)
+  add_subdirectory(fuzz)
+endif()

@@ -27,8 +27,11 @@ Engine::Engine(const SceneModel& scene, device::Device& device, EngineDef def)
   if (!(def_.frame_rate_hz >= 0.0 && def_.frame_rate_hz <= 1000.0)) {
     throw std::invalid_argument("EngineDef.frame_rate_hz must be within 0 .. 1000");
   }
-  // the physics world first: the haptic loop needs its bodies
-  if (def_.physics_enabled) {
+  // the physics world first: the haptic loop needs its bodies (a scene without dynamic
+  // bodies has nothing for Bullet to move, so it gets none)
+  bool any_dynamic = false;
+  for (const ObjectDef& o : scene_.def.objects) any_dynamic = any_dynamic || o.body.dynamic;
+  if (def_.physics_enabled && any_dynamic) {
     physics_ = std::make_unique<PhysicsWorld>(scene_, def_.physics);
     def_.haptic.bodies = physics_->haptic_links();
   } else {

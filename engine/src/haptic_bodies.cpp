@@ -48,6 +48,7 @@ void HapticBodies::update_poses(HapticWorld& world, ProxyState& proxy, double to
     if (o < 0) continue;
     const Eigen::Isometry3d X_old = world.pose(o);
     const Eigen::Isometry3d X_new = poses_.body[static_cast<std::size_t>(b)].X_WB * link.X_BO;
+    if (!X_new.matrix().allFinite()) continue;  // a broken body stays where it was last seen
     world.set_pose(o, X_new);
     if (!world.enabled(o)) continue;
     // where the proxy would be had it moved with the body
@@ -112,6 +113,7 @@ CouplingForce HapticBodies::couple(HapticWorld& world, const ToolPose& tool) noe
     }
     if (grasped_ >= 0) {
       X_TB_ = X_WT.inverse() * poses_.body[static_cast<std::size_t>(grasped_)].X_WB;
+      if (grasp_.centre_jaws) X_TB_.translation().head<2>().setZero();
       // the held body is moved by the coupling, not pushed by the proxy
       world.set_enabled(links_[static_cast<std::size_t>(grasped_)].world_object, false);
     }
@@ -130,12 +132,28 @@ CouplingForce HapticBodies::couple(HapticWorld& world, const ToolPose& tool) noe
   const Eigen::Isometry3d X_WB_goal = X_WT * X_TB_;
   const Eigen::Vector3d f_body =
       k * (X_WB_goal.translation() - body.X_WB.translation()) + c * (tool.v_W - body.v_WB);
-  // rotation: the same natural frequency on the largest principal moment
-  const double inertia = std::max(link.inertia_B.maxCoeff(), 1e-12);
-  const double kr = std::min(inertia * w * w, grasp_.max_rotation_stiffness_nm_per_rad);
-  const double cr = 2.0 * grasp_.damping_ratio * std::sqrt(kr * inertia);
-  const Eigen::Matrix3d R_err = X_WB_goal.linear() * body.X_WB.linear().transpose();
-  out.torque_on_body = kr * rotation_vector(R_err) - cr * body.w_WB;
+  // rotation: per principal axis, the same natural frequency and damping ratio on each
+  // (gains from the largest moment would make the damping explicit-unstable on the
+  // smallest: c h / I > 2)
+  const double wr = kTwoPi * grasp_.rotation_frequency_hz;
+  const Eigen::Matrix3d& R_WB = body.X_WB.linear();
+  const Eigen::Vector3d err_B =
+      R_WB.transpose() * rotation_vector(X_WB_goal.linear() * R_WB.transpose());
+  const Eigen::Vector3d w_B = R_WB.transpose() * body.w_WB;
+  Eigen::Vector3d tau_B;
+  for (int i = 0; i < 3; ++i) {
+    const double I = std::max(link.inertia_B[i], 1e-12);
+    const double kr = std::min(I * wr * wr, grasp_.max_rotation_stiffness_nm_per_rad);
+    const double cr = 2.0 * grasp_.damping_ratio * std::sqrt(kr * I);
+    tau_B[i] = kr * err_B[i] - cr * w_B[i];
+  }
+  out.torque_on_body = R_WB * tau_B;
+  if (!f_body.allFinite() || !out.torque_on_body.allFinite()) {
+    // a body gone non-finite in the physics thread is let go
+    released_ = grasped_;
+    grasped_ = -1;
+    return CouplingForce{};
+  }
   out.force_on_hand = -f_body;
   // the fingers feel the body between them
   out.finger_force_n =

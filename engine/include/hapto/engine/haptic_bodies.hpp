@@ -27,7 +27,9 @@ struct GraspDef {
   double reach_m = 0.008;     // a body this near the tool can be grasped [m]
   // coupling gains from the body's mass: k = m (2 pi f)^2, b = 2 zeta m (2 pi f), capped
   double frequency_hz = 10.0;
+  double rotation_frequency_hz = 30.0;  // the wrist feels no torque: the rotation can be stiffer
   double damping_ratio = 0.7;
+  bool centre_jaws = true;  // closing jaws centre the body on the tool's axis (its x, y)
   double max_stiffness_n_per_m = 1500.0;
   double max_rotation_stiffness_nm_per_rad = 0.5;
   double finger_stiffness_n_per_rad = 40.0;  // the squeeze the fingers feel [N/rad]

@@ -24,7 +24,7 @@ namespace hapto::engine {
 struct PhysicsDef {
   double step_s = 1e-3;  // fixed step [s]
   Eigen::Vector3d gravity{0.0, 0.0, -9.81};
-  double friction = 0.6;
+  double friction = 0.3;  // Coulomb, every pair (Bullet multiplies the two bodies')
   double restitution = 0.0;
   double linear_damping = 0.0;  // Bullet's per-body damping (0: momentum is kept)
   double angular_damping = 0.0;
