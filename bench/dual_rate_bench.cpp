@@ -1,0 +1,112 @@
+// dual_rate_bench.cpp: the dual-rate engine's costs.
+//
+//  - the haptic tick (compute time, period jitter) on the wall clock with physics and
+//    frames running on the other thread, against physics and frames off (same scene);
+//  - Bullet's step for 10, 100 and 1000 pegs standing on a plate (the peg-in-hole family);
+//  - the default main job end to end (virtual time, frames on).
+// Counters are in microseconds (tick_*, period_*) or milliseconds (step, job).
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <filesystem>
+#include <string>
+
+#include "cli/run_command.hpp"
+#include "cli/scene_frames.hpp"
+#include "cli/scene_run.hpp"
+#include "hapto/device/clock.hpp"
+#include "hapto/device/model_io.hpp"
+#include "hapto/device/sim_device.hpp"
+#include "hapto/engine/engine.hpp"
+
+namespace {
+
+using namespace hapto;
+
+engine::SceneModel default_scene() {
+  return engine::compile_scene(engine::parse_scene_text(cli::embedded_default_scene_yaml(),
+                                                        "scenes/default.yaml (embedded)"));
+}
+
+// the default scene in real time for `seconds`; physics and frames on or off
+void BM_HapticTickRealTime(benchmark::State& state) {
+  const bool others = state.range(0) != 0;
+  const double seconds = 10.0;
+  const engine::SceneModel scene = default_scene();
+  for (auto _ : state) {
+    device::SimDef sd;
+    sd.virtual_time = false;
+    sd.start_position = scene.def.run.hand.front().position_m;
+    device::SimDevice dev(device::default_device_model(), sd);
+    dev.open();
+    dev.set_hand(cli::scripted_hand(scene.def.run));
+    engine::EngineDef def = engine::engine_def_for(scene);
+    def.physics_enabled = others;
+    def.frame_rate_hz = others ? 30.0 : 0.0;
+    engine::Engine eng(scene, dev, def);
+    cli::SceneFramesDef fd;
+    fd.folder = (std::filesystem::temp_directory_path() / "hapto_bench_frames").string();
+    cli::SceneFrames frames(scene, fd);
+    if (others) {
+      eng.set_frame_sink([&frames](const engine::FrameInput& in) { frames.frame(in); });
+      eng.set_frame_thread_end([&frames] { frames.finish(); });
+    }
+    eng.start();
+    sleep_until_seconds(monotonic_seconds() + seconds);
+    eng.stop();
+    const engine::HapticLoop& loop = eng.haptic();
+    state.counters["tick_p50_us"] = 1e6 * loop.compute_time().quantile(0.5);
+    state.counters["tick_p99_us"] = 1e6 * loop.compute_time().quantile(0.99);
+    state.counters["tick_p99_9_us"] = 1e6 * loop.compute_time().quantile(0.999);
+    state.counters["tick_max_us"] = 1e6 * loop.compute_time().max();
+    state.counters["period_p50_us"] = 1e6 * loop.period().quantile(0.5);
+    state.counters["period_p99_us"] = 1e6 * loop.period().quantile(0.99);
+    state.counters["period_p99_9_us"] = 1e6 * loop.period().quantile(0.999);
+    state.counters["period_max_us"] = 1e6 * loop.period().max();
+    state.counters["missed"] = static_cast<double>(loop.counters().missed_deadlines);
+    state.counters["frames"] = frames.frames_written();
+    state.counters["steps"] = static_cast<double>(eng.counters().physics_steps);
+  }
+}
+BENCHMARK(BM_HapticTickRealTime)->Arg(0)->Arg(1)->Iterations(1)->Unit(benchmark::kMillisecond);
+
+// n pegs (10 mm square, 40 mm tall) standing in a grid on a plate
+engine::SceneModel peg_field(int n) {
+  std::string yaml = "name: pegs\nobjects:\n";
+  const int side = static_cast<int>(std::ceil(std::sqrt(n)));
+  for (int i = 0; i < n; ++i) {
+    const double x = 0.02 * (i % side - side / 2), y = 0.02 * (i / side - side / 2);
+    yaml += "  - name: peg" + std::to_string(i) +
+            "\n    primitive: box\n    half_extent_m: [0.005, 0.005, 0.02]\n"
+            "    pose: { position_m: [" +
+            std::to_string(x) + ", " + std::to_string(y) +
+            ", 0.023] }\n    body: { dynamic: true, mass_kg: 0.03, shape: box }\n";
+  }
+  const double half = 0.01 * side + 0.02;
+  yaml += "  - name: plate\n    primitive: box\n    half_extent_m: [" + std::to_string(half) +
+          ", " + std::to_string(half) + ", 0.003]\n";
+  return engine::compile_scene(engine::parse_scene_text(yaml, "pegs.yaml"));
+}
+
+void BM_BulletStepPegs(benchmark::State& state) {
+  const engine::SceneModel scene = peg_field(static_cast<int>(state.range(0)));
+  engine::PhysicsWorld world(scene);
+  for (int k = 0; k < 200; ++k) world.step();  // settle
+  for (auto _ : state) world.step();
+  state.counters["bodies"] = static_cast<double>(world.bodies().size());
+}
+BENCHMARK(BM_BulletStepPegs)->Arg(10)->Arg(100)->Arg(1000)->Unit(benchmark::kMicrosecond);
+
+// `hapto run` on the embedded default, in process (4 s of virtual time, frames on)
+void BM_MainJobDefault(benchmark::State& state) {
+  const std::string out = (std::filesystem::temp_directory_path() / "hapto_bench_run").string();
+  for (auto _ : state) {
+    const int rc = cli::run_run_command({"--out", out});
+    if (rc != 0) state.SkipWithError("hapto run failed");
+  }
+}
+BENCHMARK(BM_MainJobDefault)->Iterations(1)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
