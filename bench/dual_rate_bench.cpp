@@ -7,6 +7,8 @@
 // Counters are in microseconds (tick_*, period_*) or milliseconds (step, job).
 #include <benchmark/benchmark.h>
 
+#include <Eigen/LU>
+
 #include <cmath>
 #include <filesystem>
 #include <string>
@@ -15,6 +17,7 @@
 #include "cli/scene_frames.hpp"
 #include "cli/scene_run.hpp"
 #include "hapto/device/clock.hpp"
+#include "hapto/device/kinematics.hpp"
 #include "hapto/device/model_io.hpp"
 #include "hapto/device/sim_device.hpp"
 #include "hapto/engine/engine.hpp"
@@ -28,18 +31,45 @@ engine::SceneModel default_scene() {
                                                         "scenes/default.yaml (embedded)"));
 }
 
+// a device on the wall clock whose handle follows the scene's hand path exactly (inverse
+// kinematics, no dynamics): its read() costs ~0.1 us, so the tick's compute time is the
+// engine's own (the simulated device integrates its plant inside read() in real time)
+class PathDevice final : public device::Device {
+ public:
+  explicit PathDevice(const engine::RunDef& run)
+      : Device(device::default_device_model()), hand_(cli::scripted_hand(run)) {}
+  void open() override { t0_ = monotonic_seconds(); }
+  void close() noexcept override {}
+  bool is_open() const noexcept override { return true; }
+  bool read(device::JointSample& s) noexcept override {
+    s.t = monotonic_seconds() - t0_;
+    Eigen::Vector3d p, v;
+    hand_.target(s.t, p, v);
+    const device::IkResult ik = device::inverse_kinematics(model().geometry, p);
+    if (ik.status != device::KinStatus::ok) return false;
+    s.alpha = ik.alpha;
+    s.alpha_dot = device::jacobian(model().geometry, ik.alpha, p).inverse() * v;
+    s.sequence = ++sequence_;
+    return true;
+  }
+
+ protected:
+  bool send(const device::JointCommand&) noexcept override { return true; }
+
+ private:
+  device::HandDef hand_;
+  double t0_ = 0.0;
+  std::uint32_t sequence_ = 0;
+};
+
 // the default scene in real time for `seconds`; physics and frames on or off
 void BM_HapticTickRealTime(benchmark::State& state) {
   const bool others = state.range(0) != 0;
   const double seconds = 10.0;
   const engine::SceneModel scene = default_scene();
   for (auto _ : state) {
-    device::SimDef sd;
-    sd.virtual_time = false;
-    sd.start_position = scene.def.run.hand.front().position_m;
-    device::SimDevice dev(device::default_device_model(), sd);
+    PathDevice dev(scene.def.run);
     dev.open();
-    dev.set_hand(cli::scripted_hand(scene.def.run));
     engine::EngineDef def = engine::engine_def_for(scene);
     def.physics_enabled = others;
     def.frame_rate_hz = others ? 30.0 : 0.0;
@@ -66,6 +96,7 @@ void BM_HapticTickRealTime(benchmark::State& state) {
     state.counters["missed"] = static_cast<double>(loop.counters().missed_deadlines);
     state.counters["frames"] = frames.frames_written();
     state.counters["steps"] = static_cast<double>(eng.counters().physics_steps);
+    state.SetLabel("SCHED_FIFO: " + loop.realtime().sched_fifo);
   }
 }
 BENCHMARK(BM_HapticTickRealTime)->Arg(0)->Arg(1)->Iterations(1)->Unit(benchmark::kMillisecond);

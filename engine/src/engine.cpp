@@ -12,6 +12,7 @@ EngineDef engine_def_for(const SceneModel& scene) {
   EngineDef d;
   d.haptic.rate_hz = scene.def.run.haptic_rate_hz;
   d.haptic.workspace = scene.def.workspace;
+  d.haptic.passivity = scene.def.passivity;
   d.physics_enabled = scene.def.physics.enabled;
   d.physics.step_s = scene.def.physics.step_s;
   d.physics.gravity = scene.def.physics.gravity_m_s2;

@@ -37,6 +37,8 @@ HapticLoop::HapticLoop(device::Device& device, const HapticWorld& world, HapticL
   if (!(def_.workspace.scale > 0.0)) {
     throw std::invalid_argument("HapticLoopDef.workspace.scale must be positive");
   }
+  check(def_.passivity);
+  pc_.def = def_.passivity;
   // a device on virtual time says so by accepting a zero advance; its runs must be
   // repeatable, so wall-clock checks (the compute budget) do not apply to it
   virtual_time_ = device_.advance(0.0);
@@ -107,7 +109,14 @@ void HapticLoop::tick() noexcept {
     tool.v_W = v_W;
     tool.gripper = sample_.gripper;
     coupling = bodies_.couple(world_, tool);
-    const Eigen::Vector3d F_W = cf.force + coupling.force_on_hand;
+    Eigen::Vector3d F_W = cf.force + coupling.force_on_hand;
+    // passivity control: the damping that dissipates what the environment generated
+    if (pc_.def.enabled) {
+      const Eigen::Vector3d F_pc = pc_.step(F_W, v_W, period_s_);
+      // its extra damping goes with the contact (its reaction reaches the touched body)
+      cf.force += F_pc - F_W;
+      F_W = F_pc;
+    }
     F_D = map.rotation.transpose() * F_W;
     // fade in after start (and out when a stop is asked for), then clip
     double ramp = def_.force_ramp_s > 0.0
@@ -189,6 +198,8 @@ void HapticLoop::tick() noexcept {
   state_.grasped_body = bodies_.grasped();
   state_.poses_step = bodies_.poses_step();
   state_.force_scale = scale;
+  state_.passivity_energy_j = pc_.energy_j;
+  state_.passivity_damping = pc_.damping_n_s_per_m;
   mailbox_.write(state_);
 
   // the recording: what was read, what was sent, which poses were used

@@ -146,6 +146,7 @@ DeviceRun run_device_axis(const device::DeviceModel& model, const DeviceAxisDef&
   ld.compute_budget_s = 10.0;  // virtual time: the host's stalls are not the device's
   ld.sched_fifo = false;
   ld.lock_memory = false;
+  ld.passivity = def.passivity;
   HapticLoop loop(dev, world, ld);
 
   // the oscillation's scale, and what the encoders can resolve along the axis
@@ -173,6 +174,8 @@ DeviceRun run_device_axis(const device::DeviceModel& model, const DeviceAxisDef&
     const double vn = (device::jacobian(model.geometry, pl.alpha(), p) * pl.alpha_dot()).dot(n);
     const double av = std::abs(vn);
     env.add(static_cast<double>(k) * T, vn);
+    out.min_observed_energy_j =
+        std::min(out.min_observed_energy_j, loop.state().passivity_energy_j);
     if ((loop.state().tool_W - c).dot(n) >= 0.0) out.contact_lost = true;
     if (!std::isfinite(vn) || av > 1e3 * v_ref || loop.counters().watchdog_events > 0) {
       out.diverged = true;

@@ -1,6 +1,7 @@
 // scene_io.cpp: YAML -> SceneDef, every key checked and located.
 #include <cmath>
 #include <filesystem>
+#include <limits>
 
 #include "hapto/device/yaml_reader.hpp"
 #include "hapto/engine/scene_def.hpp"
@@ -151,6 +152,13 @@ SceneDef parse_scene_text(const std::string& text, const std::string& file_name)
         s.workspace.rotation = rotation_deg(ws.vec3("rotation_deg", -360, 360, "deg"));
       if (ws.has("offset_m")) s.workspace.offset = ws.vec3("offset_m", -kLen, kLen, "m");
       ws.finish();
+    }
+    if (d.has("passivity_control")) {
+      MapReader pc = d.child("passivity_control");
+      s.passivity.enabled = pc.boolean_or("enabled", true);
+      s.passivity.max_damping_n_s_per_m = pc.number_or(
+          "max_damping_n_s_per_m", std::numeric_limits<double>::infinity(), 0.0, 1e6, "N s/m");
+      pc.finish();
     }
     d.finish();
   }

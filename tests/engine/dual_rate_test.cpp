@@ -22,6 +22,7 @@
 #include "hapto/device/clock.hpp"
 #include "hapto/device/model_io.hpp"
 #include "hapto/device/sim_device.hpp"
+#include "hapto/device/yaml_reader.hpp"
 #include "hapto/engine/engine.hpp"
 #include "hapto/engine/mass_properties.hpp"
 #include "hapto/engine/replay.hpp"
@@ -306,6 +307,37 @@ TEST(MassProperties, MeshIntegralsMatchTheAnalyticSolids) {
   EXPECT_NEAR(ball.mass_kg, 2.0, 1e-12);
   EXPECT_NEAR(ball.inertia_B.x(), 0.4 * 2.0 * 0.05 * 0.05, 0.01 * 0.4 * 2.0 * 0.05 * 0.05);
   EXPECT_LT(ball.X_OB.translation().norm(), 1e-6);
+}
+
+}  // namespace
+}  // namespace hapto::engine
+
+namespace hapto::engine {
+namespace {
+
+TEST(DualRate, SceneSettingsReachTheEngine) {
+  // physics step and gravity, the passivity control, the hand's gripper squeeze
+  const SceneModel scene = compile_scene(parse_scene_text(
+      "name: s\nwalls:\n  - { point_m: [0, 0, 0], normal: [0, 0, 1], stiffness_n_per_m: 900 }\n"
+      "device: { name: sim, passivity_control: { max_damping_n_s_per_m: 50 } }\n"
+      "physics: { step_s: 0.002, gravity_m_s2: [0, 0, -1.62] }\n"
+      "run:\n  hand:\n    trajectory:\n      - { t_s: 0, position_m: [0.045, 0, 0], "
+      "gripper_force_n: 2 }\n",
+      "s.yaml"));
+  const EngineDef def = engine_def_for(scene);
+  EXPECT_TRUE(def.haptic.passivity.enabled);
+  EXPECT_EQ(def.haptic.passivity.max_damping_n_s_per_m, 50.0);
+  EXPECT_EQ(def.physics.step_s, 0.002);
+  EXPECT_EQ(def.physics.gravity.z(), -1.62);
+  EXPECT_EQ(scene.def.run.hand[0].gripper_force_n, 2.0);
+  // out of range: named with file, line and field
+  try {
+    parse_scene_text("name: s\nphysics: { step_s: 0.5 }\n", "s.yaml");
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("s.yaml:2:"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("physics.step_s"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

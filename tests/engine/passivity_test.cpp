@@ -337,6 +337,30 @@ TEST(PassivityDevice, DeltaAxesAgreeWithTheOneDofPrediction) {
               0.714, 0.01);
 }
 
+// Set-up: the simulated delta (no Coulomb friction, which would hide the growth; lag,
+// cable and encoders as built) pressed into a one-sided wall along z at three times its
+// largest stable K, through the engine's HapticLoop, with and without the loop's
+// passivity control. Expected: without, the contact oscillation grows; with, the observed
+// energy never goes below zero and the oscillation decays (stable, in contact).
+TEST(PassivityDevice, LoopPassivityControlHoldsTheDeltaOnAWallAtThreeTimesItsBoundary) {
+  const device::DeviceModel model = device::default_device_model();
+  DeviceAxisDef def;
+  def.axis = 2;
+  def.duration_s = 4.0;
+  def.sim.plant.coulomb_nm = 0.0;
+  def.sim.quantize_encoders = false;
+  const double k_crit = exact_k_crit(device_plant_1dof(model, def, true), device_render_1dof(def));
+  const DeviceRun without = run_device_axis(model, def, 3.0 * k_crit);
+  def.passivity.enabled = true;
+  const DeviceRun with = run_device_axis(model, def, 3.0 * k_crit);
+  EXPECT_FALSE(without.stable);
+  EXPECT_GT(without.growth_per_s, 0.0);
+  EXPECT_TRUE(with.stable) << "growth " << with.growth_per_s << "/s, lost " << with.contact_lost;
+  EXPECT_LT(with.growth_per_s, 0.0);
+  EXPECT_GE(with.min_observed_energy_j, -1e-12);
+  EXPECT_EQ(with.counters.non_finite, 0u);
+}
+
 // Set-up: bad definitions. Expected: std::invalid_argument naming the field.
 TEST(PassivityInputs, BadDefinitionsThrowWithTheFieldNamed) {
   const auto message = [](auto&& f) {

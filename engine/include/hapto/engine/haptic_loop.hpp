@@ -20,6 +20,7 @@
 #include "hapto/device/gravity.hpp"
 #include "hapto/engine/haptic_bodies.hpp"
 #include "hapto/engine/haptic_world.hpp"
+#include "hapto/engine/passivity_control.hpp"
 #include "hapto/engine/proxy.hpp"
 #include "hapto/engine/recording.hpp"
 #include "hapto/engine/tick_stats.hpp"
@@ -53,6 +54,9 @@ struct HapticLoopDef {
   int fifo_priority = 80;
   int cpu = -1;  // pin to this CPU (-1: no pinning)
   bool lock_memory = true;
+  // time-domain passivity control on the environment's force (walls, meshes, bodies,
+  // the grasp coupling: one port at the handle), off by default
+  PassivityControlDef passivity;
   // dynamic bodies felt at the haptic rate, and grasping them with the gripper
   std::vector<HapticBodyLink> bodies;
   GraspDef grasp;
@@ -76,9 +80,11 @@ struct HapticState {
   double gripper_tau = 0.0;                           // commanded gripper torque [N m]
   bool in_contact = false;
   bool force_enabled = false;
-  int grasped_body = -1;         // body held by the gripper (-1: none)
-  std::uint64_t poses_step = 0;  // physics step of the body poses this tick used
-  double force_scale = 0.0;      // ramps and clipping applied to the force
+  int grasped_body = -1;            // body held by the gripper (-1: none)
+  std::uint64_t poses_step = 0;     // physics step of the body poses this tick used
+  double force_scale = 0.0;         // ramps and clipping applied to the force
+  double passivity_energy_j = 0.0;  // observed energy into the environment (PC on) [J]
+  double passivity_damping = 0.0;   // the damping the controller added this tick [N s/m]
 };
 
 struct LoopCounters {
@@ -152,6 +158,7 @@ class HapticLoop {
   HapticBodies bodies_;
   HapticLoopDef def_;
   device::LumpedGravity gravity_;
+  PassivityController pc_;
   double period_s_;
 
   // per-thread state, preallocated

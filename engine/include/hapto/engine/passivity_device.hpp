@@ -35,6 +35,7 @@ struct DeviceAxisDef {
   double perturbation_rel = 0.5;          // start deeper than equilibrium by this fraction
   double duration_s = 10.0;               // virtual time per run
   device::SimDef sim;                     // the plant: the full simulated device by default
+  PassivityControlDef passivity;          // the haptic loop's passivity control (off)
 };
 
 struct EffectiveDynamics {
@@ -64,6 +65,7 @@ struct DeviceRun {
   bool stable = false;  // no growth, never left the wall, no watchdog event
   bool contact_lost = false;
   bool diverged = false;
+  double min_observed_energy_j = 0.0;  // the passivity observer's lowest (PC on)
   LoopCounters counters;
 };
 DeviceRun run_device_axis(const device::DeviceModel& model, const DeviceAxisDef& def, double K);

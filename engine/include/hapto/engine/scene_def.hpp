@@ -106,7 +106,8 @@ struct SceneDef {
   std::vector<ObjectDef> objects;
   std::vector<WallDef> walls;
   std::string device = "sim";
-  WorkspaceMap workspace;  // device frame -> world
+  WorkspaceMap workspace;         // device frame -> world
+  PassivityControlDef passivity;  // the haptic loop's passivity control (device.passivity_control)
   std::vector<CameraDef> cameras;
   std::vector<LightDef> lights;
   Eigen::Vector3d background{0.12, 0.13, 0.15};
