@@ -76,6 +76,7 @@ void Engine::physics_step() noexcept {
   physics_->write_poses(poses_);
   loop_->bodies().poses_inbox().write(poses_);
   ++counters_.physics_steps;
+  steps_now_.store(counters_.physics_steps, std::memory_order_relaxed);
   if (recorder_) recorder_->push_step({physics_->steps(), impulses_.tick});
   step_time_->record(monotonic_seconds() - t0);
 }

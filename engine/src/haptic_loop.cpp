@@ -185,6 +185,7 @@ void HapticLoop::tick() noexcept {
 
   // publish
   state_.t = sample_.t;
+  t_now_.store(sample_.t, std::memory_order_relaxed);
   state_.tick = counters_.ticks;
   state_.tool_W = p_W;
   state_.tool_v_W = v_W;

@@ -277,11 +277,11 @@ TEST(DualRate, StalledPhysicsThreadDoesNotStallTheHapticThread) {
   sleep_until_seconds(monotonic_seconds() + 0.2);
   engine.inject_physics_stall(0.5);
   sleep_until_seconds(monotonic_seconds() + 0.05);
-  const std::uint64_t steps0 = engine.physics()->steps();
-  const double t0 = engine.haptic().state().t;
+  const std::uint64_t steps0 = engine.physics_steps_now();
+  const double t0 = engine.haptic().device_time_now();
   sleep_until_seconds(monotonic_seconds() + 0.3);
-  const std::uint64_t steps1 = engine.physics()->steps();
-  const double t1 = engine.haptic().state().t;
+  const std::uint64_t steps1 = engine.physics_steps_now();
+  const double t1 = engine.haptic().device_time_now();
   engine.stop();
   // the physics thread stood still, the haptic clock went on (>= 0.2 of 0.3 s)
   EXPECT_EQ(steps1, steps0);

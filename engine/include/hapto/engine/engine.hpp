@@ -83,7 +83,9 @@ class Engine {
   const HapticLoop& haptic() const noexcept { return *loop_; }
   PhysicsWorld* physics() noexcept { return physics_.get(); }
   const PhysicsWorld* physics() const noexcept { return physics_.get(); }
+  // read after stop() (or on the physics thread); physics_steps_now() any time
   const EngineCounters& counters() const noexcept { return counters_; }
+  std::uint64_t physics_steps_now() const noexcept { return steps_now_.load(); }
   const DurationHistogram& physics_step_time() const noexcept { return *step_time_; }
   Recorder* recorder() noexcept { return recorder_.get(); }
   // the recording could not be written (disk full...): the run went on without it
@@ -120,6 +122,7 @@ class Engine {
   std::thread thread_;
   std::atomic<bool> stop_physics_{false};
   std::atomic<double> stall_s_{0.0};
+  std::atomic<std::uint64_t> steps_now_{0};
 };
 
 }  // namespace hapto::engine

@@ -128,6 +128,8 @@ class HapticLoop {
   const DurationHistogram& compute_time() const noexcept { return compute_; }
   const DurationHistogram& period() const noexcept { return period_; }
   const HapticState& state() const noexcept { return state_; }
+  // the device time of the latest tick, safe to read from any thread while it runs [s]
+  double device_time_now() const noexcept { return t_now_.load(std::memory_order_relaxed); }
   // device time of the first tick (-1 before it) [s]
   double first_tick_time() const noexcept { return t_start_; }
   const ProxyState& proxy() const noexcept { return proxy_; }
@@ -183,6 +185,7 @@ class HapticLoop {
   std::uint32_t next_flags_ = 0;  // record flags for the next tick
   std::atomic<bool> ramp_down_requested_{false};
   std::atomic<bool> ramped_down_{false};
+  std::atomic<double> t_now_{0.0};
 
   std::thread thread_;
   std::atomic<bool> running_{false};
