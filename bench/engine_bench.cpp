@@ -2,7 +2,9 @@
 // size and on the real meshes of ../shared/meshes, pressing 2 mm in and sliding at
 // 0.1 m/s, K = 1000 N/m; and the BVH build.
 #include <benchmark/benchmark.h>
+
 #include <fcl/fcl.h>
+#include <random>
 
 #include <atomic>
 #include <chrono>
@@ -202,5 +204,40 @@ void BM_LoopJitter(benchmark::State& state) {
 BENCHMARK(BM_LoopJitter)->Arg(0)->Arg(1)->Iterations(1)->Unit(benchmark::kSecond);
 
 }  // namespace
+
+// a world of n x n small boxes 2 cm apart (and a floor): short segments (a tick's proxy
+// sweep) over it, every object tested (0) or culled by FCL's dynamic AABB tree (1)
+void BM_WorldCastManyObjects(benchmark::State& state) {
+  const int side = static_cast<int>(state.range(0));
+  HapticWorldDef def;
+  for (int i = 0; i < side * side; ++i) {
+    PrimitiveDef p;
+    p.kind = ShapeKind::box;
+    p.half_extent = Eigen::Vector3d(0.005, 0.005, 0.005);
+    p.X_WS.translation() = Eigen::Vector3d(0.02 * (i % side), 0.02 * (i / side), 0.0);
+    def.primitives.push_back(p);
+  }
+  if (state.range(1) == 0) def.broadphase_min_objects = 1 << 30;
+  const HapticWorld world(std::move(def));
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(0.0, 0.02 * side);
+  std::vector<Eigen::Vector3d> a(256);
+  for (auto& p : a) p = Eigen::Vector3d(u(rng), u(rng), 0.008);
+  std::size_t k = 0, hits = 0;
+  for (auto _ : state) {
+    const Eigen::Vector3d& p = a[k++ & 255];
+    hits += world.cast(p, p + Eigen::Vector3d(0.001, 0.0, -0.004)).hit ? 1 : 0;
+  }
+  benchmark::DoNotOptimize(hits);
+  state.counters["objects"] = side * side;
+}
+BENCHMARK(BM_WorldCastManyObjects)
+    ->Args({4, 0})
+    ->Args({4, 1})
+    ->Args({10, 0})
+    ->Args({10, 1})
+    ->Args({32, 0})
+    ->Args({32, 1})
+    ->Unit(benchmark::kNanosecond);
 
 BENCHMARK_MAIN();

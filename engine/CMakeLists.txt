@@ -1,6 +1,7 @@
 # hapto::engine: haptic world, mesh queries (Embree), god-object proxy, walls
 find_package(embree 3 REQUIRED)
 find_package(assimp REQUIRED)
+find_package(fcl REQUIRED)  # the broadphase across objects (libccd comes with it)
 find_package(PkgConfig REQUIRED)
 # Bullet in double precision (its float64 build defines BT_USE_DOUBLE_PRECISION)
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
@@ -34,14 +35,15 @@ add_library(hapto_engine STATIC
   src/shapes.cpp
   src/tick_stats.cpp
   src/touch_probe.cpp
-  src/triangle_mesh.cpp)
+  src/triangle_mesh.cpp
+  src/world_broadphase.cpp)
 add_library(hapto::engine ALIAS hapto_engine)
 set_target_properties(hapto_engine PROPERTIES EXPORT_NAME engine OUTPUT_NAME hapto_engine)
 target_include_directories(hapto_engine PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 find_package(Threads REQUIRED)
-target_link_libraries(hapto_engine PUBLIC hapto::device Eigen3::Eigen Threads::Threads PRIVATE embree assimp::assimp PkgConfig::BULLET)
+target_link_libraries(hapto_engine PUBLIC hapto::device Eigen3::Eigen Threads::Threads PRIVATE embree assimp::assimp PkgConfig::BULLET fcl)
 hapto_warnings(hapto_engine)
 
 install(TARGETS hapto_engine EXPORT haptoTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})

@@ -3,6 +3,8 @@
 
 #include <algorithm>
 
+#include "world_broadphase.hpp"
+
 #include <Eigen/Geometry>
 #include <stdexcept>
 
@@ -25,7 +27,74 @@ HapticWorld::HapticWorld(HapticWorldDef def) : def_(std::move(def)) {
   }
   scale_ = std::max(1e-3, s > 1e8 ? 1.0 : s);
   for (const MeshObjectDef& m : def_.meshes) X_MW_.push_back(m.X_WM.inverse());
-  enabled_.assign(static_cast<std::size_t>(object_count()), 1);
+  const auto n = static_cast<std::size_t>(object_count());
+  enabled_.assign(n, 1);
+  culled_.assign(n, 0);
+  always_.v.reserve(n);
+
+  // the broadphase: every bounded object's box (meshes: their vertices' box)
+  std::vector<BroadphaseObject> boxed;
+  for (std::size_t i = 0; i < def_.meshes.size(); ++i) {
+    const TriangleMesh& mesh = def_.meshes[i].bvh->mesh();
+    Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = -lo;
+    for (const Eigen::Vector3f& v : mesh.vertices) {
+      lo = lo.cwiseMin(v.cast<double>());
+      hi = hi.cwiseMax(v.cast<double>());
+    }
+    BroadphaseObject b;
+    b.index = static_cast<int>(i);
+    b.X_WB = def_.meshes[i].X_WM * Eigen::Translation3d(0.5 * (lo + hi));
+    b.half_extent = 0.5 * (hi - lo);
+    boxed.push_back(b);
+  }
+  for (std::size_t i = 0; i < def_.primitives.size(); ++i) {
+    const PrimitiveDef& p = def_.primitives[i];
+    const int index = static_cast<int>(def_.meshes.size() + i);
+    if (p.kind == ShapeKind::plane) {
+      always_.v.push_back(index);
+      continue;
+    }
+    BroadphaseObject b;
+    b.index = index;
+    b.X_WB = p.X_WS;
+    b.half_extent = p.kind == ShapeKind::box ? p.half_extent
+                    : p.kind == ShapeKind::sphere
+                        ? Eigen::Vector3d::Constant(p.radius)
+                        : Eigen::Vector3d(p.radius, p.radius, p.radius + p.half_length);
+    boxed.push_back(b);
+  }
+  if (static_cast<int>(boxed.size()) >= def_.broadphase_min_objects) {
+    broadphase_ = std::make_shared<const WorldBroadphase>(boxed);
+    for (const BroadphaseObject& b : boxed) culled_[static_cast<std::size_t>(b.index)] = 1;
+  }
+}
+
+void HapticWorld::set_movable(int object) noexcept {
+  if (object < 0 || object >= object_count()) return;
+  auto& c = culled_[static_cast<std::size_t>(object)];
+  if (!c) return;
+  c = 0;
+  // (reserved for every object at construction: this never allocates)
+  always_.v.insert(std::upper_bound(always_.v.begin(), always_.v.end(), object), object);
+}
+
+bool HapticWorld::candidates(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, int* out,
+                             int& count) const noexcept {
+  count = 0;
+  if (!broadphase_) return false;
+  constexpr int kCapacity = 64;
+  int found = 0;
+  if (!broadphase_->overlapping(lo, hi, out, kCapacity, found)) return false;
+  // keep the static objects the tree found (a moved one is in always_), add always_, sort
+  for (int k = 0; k < found; ++k) {
+    if (culled_[static_cast<std::size_t>(out[k])]) out[count++] = out[k];
+  }
+  for (int a : always_.v) {
+    if (count == 2 * kCapacity) return false;
+    out[count++] = a;
+  }
+  std::sort(out, out + count);
+  return true;
 }
 
 const Eigen::Isometry3d& HapticWorld::pose(int object) const noexcept {
@@ -36,6 +105,7 @@ const Eigen::Isometry3d& HapticWorld::pose(int object) const noexcept {
 
 void HapticWorld::set_pose(int object, const Eigen::Isometry3d& X_WO) noexcept {
   if (object < 0 || object >= object_count()) return;
+  set_movable(object);  // its box in the broadphase no longer holds
   const auto n_mesh = static_cast<int>(def_.meshes.size());
   if (object < n_mesh) {
     const auto i = static_cast<std::size_t>(object);
@@ -93,13 +163,24 @@ void HapticWorld::cast_primitive_object(std::size_t i, const Eigen::Vector3d& a,
 WorldHit HapticWorld::cast(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const noexcept {
   WorldHit best;
   best.t = 2.0;
+  // the objects the segment's box can reach (all, without a broadphase), in index order:
   // meshes, then primitives; the nearest hit wins
-  for (std::size_t i = 0; i < def_.meshes.size(); ++i) {
-    if (enabled_[i]) cast_mesh(i, a, b, best);
-  }
   const std::size_t n_mesh = def_.meshes.size();
-  for (std::size_t i = 0; i < def_.primitives.size(); ++i) {
-    if (enabled_[n_mesh + i]) cast_primitive_object(i, a, b, best);
+  auto test = [&](std::size_t i) {
+    if (!enabled_[i]) return;
+    if (i < n_mesh) {
+      cast_mesh(i, a, b, best);
+    } else {
+      cast_primitive_object(i - n_mesh, a, b, best);
+    }
+  };
+  int cand[128];
+  int n = 0;
+  const Eigen::Vector3d pad = Eigen::Vector3d::Constant(1e-9 + 1e-6 * scale_);
+  if (candidates(a.cwiseMin(b) - pad, a.cwiseMax(b) + pad, cand, n)) {
+    for (int k = 0; k < n; ++k) test(static_cast<std::size_t>(cand[k]));
+  } else {
+    for (std::size_t i = 0; i < enabled_.size(); ++i) test(i);
   }
   if (best.hit) {
     best.point = a + best.t * (b - a);
@@ -158,8 +239,18 @@ void HapticWorld::closest_in(std::size_t object, const Eigen::Vector3d& p,
 WorldClosest HapticWorld::closest(const Eigen::Vector3d& p, double radius) const noexcept {
   WorldClosest best;
   best.distance = radius;
-  for (std::size_t i = 0; i < enabled_.size(); ++i) {
-    if (enabled_[i]) closest_in(i, p, best);
+  int cand[128];
+  int n = 0;
+  const Eigen::Vector3d r = Eigen::Vector3d::Constant(radius + 1e-9 + 1e-6 * scale_);
+  if (candidates(p - r, p + r, cand, n)) {
+    for (int k = 0; k < n; ++k) {
+      const auto i = static_cast<std::size_t>(cand[k]);
+      if (enabled_[i]) closest_in(i, p, best);
+    }
+  } else {
+    for (std::size_t i = 0; i < enabled_.size(); ++i) {
+      if (enabled_[i]) closest_in(i, p, best);
+    }
   }
   return best;
 }

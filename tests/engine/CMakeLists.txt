@@ -3,7 +3,8 @@ hapto_test(engine_tests
   mesh_bvh_test.cpp
   haptic_loop_test.cpp
   touch_test.cpp
-  scene_test.cpp)
+  scene_test.cpp
+  broadphase_test.cpp)
 target_link_libraries(engine_tests PRIVATE hapto::engine)
 
 # the dual-rate engine: Bullet beside the haptic loop, recording and replay

@@ -29,7 +29,12 @@ struct HapticWorldDef {
   std::vector<MeshObjectDef> meshes;
   std::vector<PrimitiveDef> primitives;
   std::vector<WallDef> walls;
+  // FCL's dynamic AABB tree culls the objects a query tests once the world has this many
+  // bounded objects (planes are always tested); a large value turns it off
+  int broadphase_min_objects = 8;
 };
+
+class WorldBroadphase;
 
 // the first surface a segment meets, over every object
 struct WorldHit {
@@ -73,6 +78,10 @@ class HapticWorld {
   // where an object is (mesh frame or shape frame in the world), and moving it
   const Eigen::Isometry3d& pose(int object) const noexcept;
   void set_pose(int object, const Eigen::Isometry3d& X_WO) noexcept;
+  // an object that moves (a dynamic body) is tested by every query instead of through the
+  // broadphase; set_pose() on any object does this too (without allocating)
+  void set_movable(int object) noexcept;
+  bool broadphase_active() const noexcept { return broadphase_ != nullptr; }
   // a disabled object is not met by cast() or closest() (e.g. a body held in the hand)
   void set_enabled(int object, bool enabled) noexcept;
   bool enabled(int object) const noexcept {
@@ -92,10 +101,29 @@ class HapticWorld {
   void cast_primitive_object(std::size_t i, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
                              WorldHit& best) const noexcept;
   void closest_in(std::size_t object, const Eigen::Vector3d& p, WorldClosest& best) const noexcept;
+  // the objects a query over the box [lo, hi] must test, in index order; false: all of them
+  bool candidates(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, int* out,
+                  int& count) const noexcept;
 
   HapticWorldDef def_;
-  std::vector<Eigen::Isometry3d> X_MW_;  // per mesh: the inverse of its pose (cached)
-  std::vector<char> enabled_;            // per object
+  std::vector<Eigen::Isometry3d> X_MW_;                // per mesh: the inverse of its pose (cached)
+  std::vector<char> enabled_;                          // per object
+  std::shared_ptr<const WorldBroadphase> broadphase_;  // static objects (null: off)
+  std::vector<char> culled_;                           // per object: found through the broadphase
+  // tested by every query (planes, moving objects), in index order; its capacity (every
+  // object) survives copies, so set_movable() on a copy never allocates
+  struct IndexList {
+    std::vector<int> v;
+    IndexList() = default;
+    IndexList(const IndexList& o) { *this = o; }
+    IndexList& operator=(const IndexList& o) {
+      if (this != &o) {
+        v.reserve(o.v.capacity());
+        v.assign(o.v.begin(), o.v.end());
+      }
+      return *this;
+    }
+  } always_;
   double scale_ = 1.0;
 };
 
