@@ -214,8 +214,16 @@ void HapticWorld::closest_in(std::size_t object, const Eigen::Vector3d& p,
   if (object < n_mesh) {
     // meshes: Embree's point query in the mesh frame
     const MeshObjectDef& m = def_.meshes[object];
-    const ClosestPoint c = m.bvh->closest(X_MW_[object] * p, best.distance);
+    const Eigen::Vector3d p_M = X_MW_[object] * p;
+    const ClosestPoint c = m.bvh->closest(p_M, best.distance);
     if (!c.found || c.distance >= best.distance) return;
+    // one-sided meshes: a face seen from behind is not there (the sphere proxy leaves a
+    // one-sided mesh from inside); the nearest triangle decides, a farther front face
+    // behind a nearer back face waits for the next query
+    if (!m.material.two_sided && c.distance > 0.0 &&
+        (p_M - c.point).dot(m.bvh->mesh().face_normal(c.triangle)) < 0.0) {
+      return;
+    }
     best.found = true;
     best.distance = c.distance;
     best.point = m.X_WM * c.point;

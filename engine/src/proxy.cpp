@@ -69,6 +69,12 @@ bool sweep_sphere(const HapticWorld& world, const ProxyDef& def, double tol,
   for (int k = 1; k <= n; ++k) {
     const Eigen::Vector3d q = p + d * (std::min(reach, k * step) / len);
     const WorldClosest c = world.closest(q, r);
+    // a one-sided face the sphere is leaving (moving along its front normal) does not
+    // hold it: that is the sphere coming out through it from behind
+    if (c.found && !world.material(c.object).two_sided && c.normal.dot(d) > 0.0) {
+      free = q;
+      continue;
+    }
     if (!c.found) {
       free = q;
       continue;
@@ -106,7 +112,9 @@ void sphere_step(const HapticWorld& world, const ProxyDef& def, const Eigen::Vec
   Eigen::Vector3d p = s.position;
   // surfaces the sphere already touches constrain it from the start
   const WorldClosest touching = world.closest(p, def.radius + 2.0 * tol);
-  if (touching.found)
+  const bool leaving = touching.found && !world.material(touching.object).two_sided &&
+                       touching.normal.dot(x_d - p) > 0.0;
+  if (touching.found && !leaving)
     s.planes[static_cast<std::size_t>(s.plane_count++)] = sphere_plane(touching, def.radius, tol);
   for (int it = 0; it < def.max_iterations; ++it) {
     ++s.iterations;

@@ -434,6 +434,25 @@ TEST(Proxy, OneSidedMeshesAreFeltFromTheFrontOnly) {
   proxy_step(w, ProxyDef{}, Eigen::Vector3d(0.0, 0.001, 0.002), outside);
   EXPECT_TRUE(outside.in_contact);
   EXPECT_NEAR(outside.position.x(), 0.02, 1e-5);
+  // the sphere proxy (r = 2 mm) too: out from inside, stopped from outside one radius off
+  ProxyDef sphere;
+  sphere.radius = 0.002;
+  ProxyState s_in;
+  s_in.position = Eigen::Vector3d::Zero();
+  for (int k = 0; k < 5; ++k) proxy_step(w, sphere, {0.05, 0.001, 0.002}, s_in);
+  EXPECT_FALSE(s_in.in_contact);
+  EXPECT_NEAR(s_in.position.x(), 0.05, 1e-9);
+  ProxyState s_out;
+  s_out.position = Eigen::Vector3d(0.05, 0.001, 0.002);
+  for (int k = 0; k < 5; ++k) proxy_step(w, sphere, Eigen::Vector3d(0.0, 0.001, 0.002), s_out);
+  EXPECT_TRUE(s_out.in_contact);
+  EXPECT_NEAR(s_out.position.x(), 0.022, 1e-5);
+  // two-sided, the same sphere stays inside
+  const HapticWorld both = world_with_mesh(make_box({0.02, 0.02, 0.02}), Material{});
+  ProxyState s_both;
+  s_both.position = Eigen::Vector3d::Zero();
+  for (int k = 0; k < 5; ++k) proxy_step(both, sphere, {0.05, 0.001, 0.002}, s_both);
+  EXPECT_LT(s_both.position.x(), 0.02);
 }
 
 }  // namespace
