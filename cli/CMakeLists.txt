@@ -12,6 +12,7 @@ add_library(hapto_cli STATIC
   args.cpp
   capture_command.cpp
   device_commands.cpp
+  display_import.cpp
   eval_commands.cpp
   main_job.cpp
   passivity_command.cpp
@@ -27,7 +28,8 @@ add_library(hapto_cli STATIC
   report_files.cpp)
 target_include_directories(hapto_cli PUBLIC ${PROJECT_SOURCE_DIR})
 find_package(meshoptimizer REQUIRED)
-target_link_libraries(hapto_cli PRIVATE meshoptimizer::meshoptimizer)
+find_package(assimp REQUIRED)
+target_link_libraries(hapto_cli PRIVATE meshoptimizer::meshoptimizer assimp::assimp)
 target_link_libraries(hapto_cli PUBLIC hapto::device hapto::engine hapto::png hapto::render)
 hapto_warnings(hapto_cli)
 

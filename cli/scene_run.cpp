@@ -1,11 +1,14 @@
 // scene_run.cpp: scene -> render model; the virtual-time run with the scripted hand.
 #include "cli/scene_run.hpp"
 
+#include <optional>
 #include <stdexcept>
 
 #include <meshoptimizer.h>
 
+#include "cli/display_import.hpp"
 #include "hapto/device/model_io.hpp"
+#include "hapto/device/yaml_reader.hpp"
 #include "hapto/render/primitives.hpp"
 
 namespace hapto::cli {
@@ -23,6 +26,24 @@ render::Geometry geometry_of(const engine::TriangleMesh& m) {
   g.indices.reserve(3 * m.triangles.size());
   for (const auto& t : m.triangles) g.indices.insert(g.indices.end(), t.begin(), t.end());
   return g;
+}
+
+// a mesh file's textured display copy, when it has UVs and a texture (its own or the
+// scene's display.texture); a display texture on a mesh without UVs is an error
+std::optional<TexturedMesh> textured(const engine::SceneDef& s, const engine::ObjectDef& o) {
+  if (o.source != engine::ObjectDef::Source::mesh || !o.display.mesh.empty()) return std::nullopt;
+  const std::string path = engine::resolve_asset(s, o.mesh, o.mesh_at);
+  std::optional<TexturedMesh> t = import_textured_mesh(path, o.scale, o.up_axis);
+  if (!o.display.texture.empty()) {
+    if (!t) {
+      throw InputError(o.mesh_at.file, o.mesh_at.line, o.mesh_at.column,
+                       o.name + ".display.texture",
+                       "'" + path + "' has no texture coordinates to put a texture on");
+    }
+    t->texture_file = engine::resolve_asset(s, o.display.texture, o.mesh_at);
+  }
+  if (!t || t->texture_file.empty()) return std::nullopt;
+  return t;
 }
 
 }  // namespace
@@ -117,6 +138,11 @@ render::RenderModelDef render_model_for(const engine::SceneModel& scene,
       shown.source = engine::ObjectDef::Source::mesh;
       shown.mesh = o.display.mesh;
       mesh.geometry = geometry_of(engine::object_mesh(s, shown, nullptr));
+    } else if (auto tex = textured(s, o)) {
+      // the asset's UVs and its texture (or the scene's)
+      mesh.geometry = std::move(tex->geometry);
+      mesh.texture = load_texture(tex->texture_file);
+      mesh.closed = w < 0 || scene.objects[i].clean.open_edges == 0;
     } else if (w >= 0) {
       const engine::TriangleMesh& tm =
           scene.world->def().meshes[static_cast<std::size_t>(w)].bvh->mesh();

@@ -91,6 +91,7 @@ void read_object(MapReader o, ObjectDef& obj) {
     MapReader d = o.child("display");
     if (d.has("colour")) obj.display.colour = d.vec3("colour", 0.0, 1.0, "");
     obj.display.mesh = d.text_or("mesh", "");
+    obj.display.texture = d.text_or("texture", "");
     obj.display.decimate_to = d.has("decimate_to") ? d.integer("decimate_to", 0, 100000000) : 0;
     d.finish();
   }

@@ -88,6 +88,16 @@ SceneModel compile_scene(const SceneDef& def) {
   for (const ObjectDef& obj : def.objects) {
     SceneObjectInfo info;
     info.name = obj.name;
+    // a display texture must be there now, not at the first frame
+    if (!obj.display.texture.empty()) {
+      const std::string t = resolve_asset(def, obj.display.texture, obj.mesh_at);
+      if (!std::filesystem::is_regular_file(t)) {
+        throw located(obj.mesh_at, obj.name + ": display texture '" + t + "' does not exist");
+      }
+      if (obj.source != ObjectDef::Source::mesh) {
+        throw located(obj.mesh_at, obj.name + ": a display texture needs a mesh file with UVs");
+      }
+    }
     if (obj.source != ObjectDef::Source::primitive) {
       TriangleMesh mesh = object_mesh(def, obj, &info.clean);
       info.triangles = mesh.triangles.size();

@@ -13,8 +13,12 @@
 #include <gtest/gtest.h>
 
 #include "cli/scene_run.hpp"
+#include "hapto/device/yaml_reader.hpp"
 #include "hapto/engine/scene_model.hpp"
+#include "hapto/render/egl_context.hpp"
+#include "hapto/render/frame_capture.hpp"
 #include "hapto/render/png_file.hpp"
+#include "hapto/render/renderer.hpp"
 
 namespace {
 
@@ -266,6 +270,59 @@ TEST(DisplayMesh, ASeparateDisplayMeshIsDrawnAndTheHapticOneFelt) {
   const hapto::render::RenderModelDef def = hapto::cli::render_model_for(scene);
   ASSERT_EQ(def.meshes.size(), 1u);
   EXPECT_EQ(def.meshes[0].geometry.triangle_count(), 10u);  // drawn
+}
+
+//   camera -> [ cube 10 cm, checker.png on every face ]
+// Expected: the asset's UVs and texture reach the render model (128 x 128), and the
+// drawn face shows both checker colours (orange and blue), not one flat colour; a
+// display texture on a mesh without UVs is refused naming the field.
+TEST(Cli, TexturesFromTheAssetAreDrawn) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "hapto_texture";
+  std::filesystem::create_directories(dir);
+  for (const char* f : {"textured_cube.obj", "textured_cube.mtl", "checker.png", "open_box.obj"}) {
+    std::filesystem::copy_file(std::string(HAPTO_SOURCE_DIR) + "/assets/meshes/" + f, dir / f,
+                               std::filesystem::copy_options::overwrite_existing);
+  }
+  std::ofstream(dir / "scene.yaml")
+      << "objects:\n  - name: cube\n    mesh: textured_cube.obj\n    scale: 0.1\n"
+         "    display: { colour: [1, 1, 1] }\n"
+         "cameras:\n  - { eye_m: [0.3, 0.0, 0.0], target_m: [0, 0, 0], fov_deg: 30 }\n";
+  const hapto::engine::SceneModel scene = hapto::engine::load_scene((dir / "scene.yaml").string());
+  const hapto::render::RenderModelDef def = hapto::cli::render_model_for(scene);
+  ASSERT_EQ(def.meshes.size(), 1u);
+  EXPECT_EQ(def.meshes[0].texture.width, 128);
+  EXPECT_EQ(def.meshes[0].geometry.uvs.size(), def.meshes[0].geometry.positions.size());
+  // draw it: the face towards the camera fills the centre of the image
+  hapto::render::EglContext context;
+  const hapto::render::RenderModel model(def);
+  hapto::render::RendererDef rd;
+  rd.width = 96;
+  rd.height = 96;
+  hapto::render::Renderer renderer(context, model, rd);
+  hapto::render::RenderSnapshot snap;
+  snap.show_cursor = snap.show_proxy = snap.show_force = snap.show_contacts = false;
+  renderer.render(snap);
+  const hapto::image::Image img = hapto::render::read_frame(context, renderer.target());
+  int orange = 0, blue = 0;
+  for (int y = 30; y < 66; ++y) {
+    for (int x = 30; x < 66; ++x) {
+      const hapto::image::Rgb c = img.at(x, y);
+      if (c.r > c.b + 60) ++orange;
+      if (c.b > c.r + 40) ++blue;
+    }
+  }
+  EXPECT_GT(orange, 200);
+  EXPECT_GT(blue, 200);
+  // a texture asked for on a mesh without UVs
+  std::ofstream(dir / "bad.yaml")
+      << "objects:\n  - name: box\n    mesh: open_box.obj\n    display: { texture: checker.png }\n";
+  const hapto::engine::SceneModel bad = hapto::engine::load_scene((dir / "bad.yaml").string());
+  try {
+    hapto::cli::render_model_for(bad);
+    FAIL() << "no error";
+  } catch (const hapto::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("box.display.texture"), std::string::npos) << e.what();
+  }
 }
 
 TEST(Cli, EvalTrackingJsonHasTheStableKeys) {

@@ -27,6 +27,7 @@ struct DisplayDef {
   Eigen::Vector3d colour{0.8, 0.8, 0.8};  // linear RGB in [0, 1]
   std::string mesh;                       // a lighter display mesh (optional)
   int decimate_to = 0;                    // triangles for the display copy (0: as is)
+  std::string texture;                    // a PNG over the mesh's UVs (default: the asset's)
 };
 
 struct BodyDef {

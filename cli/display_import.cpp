@@ -1,0 +1,71 @@
+// display_import.cpp: assimp for display: UVs and the diffuse texture's file.
+#include "cli/display_import.hpp"
+
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+
+#include <assimp/Importer.hpp>
+#include <filesystem>
+#include <stdexcept>
+
+#include "hapto/render/png_file.hpp"
+
+namespace hapto::cli {
+
+std::optional<TexturedMesh> import_textured_mesh(const std::string& path, double scale,
+                                                 char up_axis) {
+  Assimp::Importer importer;
+  const aiScene* scene = importer.ReadFile(
+      path, aiProcess_Triangulate | aiProcess_PreTransformVertices | aiProcess_GenNormals);
+  if (!scene || !scene->mRootNode) {
+    throw std::runtime_error(path + ": cannot read it for display: " + importer.GetErrorString());
+  }
+  TexturedMesh out;
+  render::Geometry& g = out.geometry;
+  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
+    const aiMesh* mesh = scene->mMeshes[m];
+    if (!mesh->HasTextureCoords(0) || !(mesh->mPrimitiveTypes & aiPrimitiveType_TRIANGLE)) continue;
+    // the first textured material names the texture
+    if (out.texture_file.empty() && mesh->mMaterialIndex < scene->mNumMaterials) {
+      aiString file;
+      if (scene->mMaterials[mesh->mMaterialIndex]->GetTexture(aiTextureType_DIFFUSE, 0, &file) ==
+              AI_SUCCESS &&
+          file.length > 0 && file.C_Str()[0] != '*') {  // ("*N": embedded, not supported)
+        out.texture_file =
+            (std::filesystem::path(path).parent_path() / file.C_Str()).lexically_normal().string();
+      }
+    }
+    const auto base = static_cast<std::uint32_t>(g.positions.size());
+    for (unsigned v = 0; v < mesh->mNumVertices; ++v) {
+      const aiVector3D& p = mesh->mVertices[v];
+      const aiVector3D n = mesh->HasNormals() ? mesh->mNormals[v] : aiVector3D(0, 0, 1);
+      Eigen::Vector3f pos(p.x, p.y, p.z), nor(n.x, n.y, n.z);
+      if (up_axis == 'y') {
+        pos = Eigen::Vector3f(pos.x(), -pos.z(), pos.y());
+        nor = Eigen::Vector3f(nor.x(), -nor.z(), nor.y());
+      }
+      g.positions.push_back(static_cast<float>(scale) * pos);
+      g.normals.push_back(nor.normalized());
+      g.uvs.emplace_back(mesh->mTextureCoords[0][v].x, mesh->mTextureCoords[0][v].y);
+    }
+    for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
+      const aiFace& face = mesh->mFaces[f];
+      if (face.mNumIndices != 3) continue;
+      for (int k = 0; k < 3; ++k) g.indices.push_back(base + face.mIndices[k]);
+    }
+  }
+  if (g.indices.empty()) return std::nullopt;
+  return out;
+}
+
+render::Texture load_texture(const std::string& path) {
+  const image::Image img = image::read_png(path);
+  render::Texture t;
+  t.width = img.width;
+  t.height = img.height;
+  t.channels = 3;
+  t.pixels = img.rgb;
+  return t;
+}
+
+}  // namespace hapto::cli
