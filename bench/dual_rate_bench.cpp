@@ -9,7 +9,11 @@
 
 #include <Eigen/LU>
 
+#include <unistd.h>
 #include <cmath>
+
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <string>
 
@@ -127,6 +131,66 @@ void BM_BulletStepPegs(benchmark::State& state) {
   state.counters["bodies"] = static_cast<double>(world.bodies().size());
 }
 BENCHMARK(BM_BulletStepPegs)->Arg(10)->Arg(100)->Arg(1000)->Unit(benchmark::kMicrosecond);
+
+// resident memory of this process [MB]
+double rss_mb() {
+  std::FILE* f = std::fopen("/proc/self/statm", "r");
+  long pages = 0, resident = 0;
+  if (f) {
+    if (std::fscanf(f, "%ld %ld", &pages, &resident) != 2) resident = 0;
+    std::fclose(f);
+  }
+  return static_cast<double>(resident) * static_cast<double>(sysconf(_SC_PAGESIZE)) / 1e6;
+}
+
+// the soak (not a test): the default scene in real time with physics and frames for
+// HAPTO_SOAK_S seconds (default 600), its hand path repeated; memory after a 30 s warm-up
+// and at the end
+void BM_Soak(benchmark::State& state) {
+  const char* env = std::getenv("HAPTO_SOAK_S");
+  const double seconds = env ? std::atof(env) : 600.0;
+  const engine::SceneModel scene = default_scene();
+  for (auto _ : state) {
+    engine::RunDef run = scene.def.run;
+    // the hand path, over and over
+    const std::vector<engine::HandWaypoint> once = run.hand;
+    const double period = once.back().t_s + 0.5;
+    for (int rep = 1; rep * period < seconds + period; ++rep) {
+      for (engine::HandWaypoint w : once) {
+        w.t_s += rep * period;
+        run.hand.push_back(w);
+      }
+    }
+    PathDevice dev(run);
+    dev.open();
+    engine::Engine eng(scene, dev, engine::engine_def_for(scene));
+    cli::SceneFramesDef fd;
+    fd.folder = (std::filesystem::temp_directory_path() / "hapto_soak_frames").string();
+    fd.width = 320;
+    fd.height = 240;
+    cli::SceneFrames frames(scene, fd);
+    eng.set_frame_sink([&frames](const engine::FrameInput& in) { frames.frame(in); });
+    eng.set_frame_thread_end([&frames] { frames.finish(); });
+    eng.start();
+    const double t0 = monotonic_seconds();
+    sleep_until_seconds(t0 + std::min(30.0, seconds));
+    const double rss_warm = rss_mb();
+    sleep_until_seconds(t0 + seconds);
+    const double rss_end = rss_mb();
+    eng.stop();
+    const engine::HapticLoop& loop = eng.haptic();
+    state.counters["seconds"] = seconds;
+    state.counters["missed"] = static_cast<double>(loop.counters().missed_deadlines);
+    state.counters["watchdog"] = static_cast<double>(loop.counters().watchdog_events);
+    state.counters["tick_p99_9_us"] = 1e6 * loop.compute_time().quantile(0.999);
+    state.counters["period_max_us"] = 1e6 * loop.period().max();
+    state.counters["frames"] = frames.frames_written();
+    state.counters["steps"] = static_cast<double>(eng.counters().physics_steps);
+    state.counters["rss_warm_mb"] = rss_warm;
+    state.counters["rss_growth_mb"] = rss_end - rss_warm;
+  }
+}
+BENCHMARK(BM_Soak)->Iterations(1)->Unit(benchmark::kSecond);
 
 // `hapto run` on the embedded default, in process (4 s of virtual time, frames on)
 void BM_MainJobDefault(benchmark::State& state) {
