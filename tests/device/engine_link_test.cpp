@@ -1,0 +1,73 @@
+// engine_link_test.cpp: the dual-rate engine on the serial link when the link goes bad.
+//
+//   Engine (haptic thread, real time) <== pty ==> hapto-emulator (--close-after-ms 500 |
+//                                                  --corrupt-every 40)
+//
+// Expected properties: when the emulator closes the link mid-run, every later tick reads
+// nothing and commands zero torque (counted as device faults), the loop keeps its
+// period and stop() returns promptly; when it corrupts every 40th frame, the corrupt
+// frames are dropped by the decoder, nothing non-finite reaches the torques, and the
+// loop keeps running.
+#include <gtest/gtest.h>
+
+#include "emulator_process.hpp"
+#include "hapto/device/device.hpp"
+#include "hapto/engine/engine.hpp"
+
+namespace hapto::engine {
+namespace {
+
+using testing_emulator::Emulator;
+
+SceneModel floor_scene() {
+  return compile_scene(parse_scene_text(
+      "name: floor\nwalls:\n"
+      "  - { point_m: [0.045, 0.0, -0.01], normal: [0, 0, 1], stiffness_n_per_m: 800 }\n",
+      "floor.yaml"));
+}
+
+EngineDef realtime_def(const SceneModel& scene) {
+  EngineDef def = engine_def_for(scene);
+  def.haptic.sched_fifo = false;
+  def.haptic.lock_memory = false;
+  def.frame_rate_hz = 0.0;
+  return def;
+}
+
+TEST(EngineLink, LinkClosedMidRunGivesZeroTorqueAndTheLoopGoesOn) {
+  Emulator emu({"--close-after-ms", "500"});
+  const SceneModel scene = floor_scene();
+  auto dev = device::open_device("serial:" + emu.path());
+  dev->open();
+  Engine engine(scene, *dev, realtime_def(scene));
+  engine.start();
+  sleep_until_seconds(monotonic_seconds() + 1.2);
+  const double t_stop = monotonic_seconds();
+  engine.stop();
+  EXPECT_LT(monotonic_seconds() - t_stop, 1.0);
+  const LoopCounters& c = engine.haptic().counters();
+  // ~0.7 s of ticks after the close, each a fault with zero torque
+  EXPECT_GT(c.device_faults, 300u);
+  EXPECT_GT(c.ticks, 900u);
+  EXPECT_EQ(c.non_finite, 0u);
+  EXPECT_EQ(dev->last_sent().tau.norm(), 0.0);
+}
+
+TEST(EngineLink, CorruptFramesAreDroppedAndNothingNonFiniteIsSent) {
+  Emulator emu({"--corrupt-every", "40"});
+  const SceneModel scene = floor_scene();
+  auto dev = device::open_device("serial:" + emu.path());
+  dev->open();
+  Engine engine(scene, *dev, realtime_def(scene));
+  engine.start();
+  sleep_until_seconds(monotonic_seconds() + 1.0);
+  engine.stop();
+  const LoopCounters& c = engine.haptic().counters();
+  EXPECT_GT(c.ticks, 800u);
+  EXPECT_EQ(c.non_finite, 0u);
+  EXPECT_EQ(c.kinematic_faults, 0u);
+  EXPECT_TRUE(dev->last_sent().tau.allFinite());
+}
+
+}  // namespace
+}  // namespace hapto::engine
