@@ -189,3 +189,25 @@ TEST(MainJob, BadFlagsAndAMissingSceneAreRefusedWithTheirNames) {
 }
 
 }  // namespace
+
+namespace {
+
+// scenes/wall.yaml through the passivity bench: each wall on the scene's device along its
+// normal; a wall far stiffer than the device can hold is reported unstable (exit 1)
+TEST(PassivityScene, WallSceneDrivesTheDeviceBench) {
+  const Result r = run("passivity --scene " + std::string(HAPTO_SOURCE_DIR) +
+                       "/scenes/wall.yaml --duration 1 --json");
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("\"all_stable\": true"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\"axis\": \"z\""), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\"axis\": \"x\""), std::string::npos) << r.out;
+  const fs::path stiff = fs::temp_directory_path() / "hapto_stiff_wall.yaml";
+  std::ofstream(stiff)
+      << "name: stiff\nwalls:\n"
+         "  - { point_m: [0, 0, 0], normal: [0, 0, 1], stiffness_n_per_m: 900000 }\n";
+  const Result s = run("passivity --scene " + stiff.string() + " --duration 1 --json");
+  EXPECT_EQ(s.status, 1) << s.out;
+  EXPECT_NE(s.out.find("\"stable\": false"), std::string::npos) << s.out;
+}
+
+}  // namespace
