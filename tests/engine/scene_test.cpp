@@ -5,6 +5,8 @@
 // files are refused with FILE:LINE:COLUMN, the field and a reason, unknown keys with the
 // nearest valid key; assets outside the scene's folder, missing assets and empty meshes
 // are refused with the path; nothing half-loaded comes back.
+#include <unistd.h>
+
 #include <filesystem>
 #include <fstream>
 
@@ -83,9 +85,11 @@ TEST(Scenes, WallAndThinShell) {
   EXPECT_NE(t.warnings[0].find("open edges"), std::string::npos);
 }
 
-// a scene written to a temporary folder, with its error
+// a scene written to a temporary folder of this process (ctest runs tests in parallel
+// processes: a shared file would be overwritten by another test), with its error
 InputError error_of(const std::string& text, const std::string& name = "bad.yaml") {
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "hapto_scene_test";
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("hapto_scene_test_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   const std::string path = (dir / name).string();
   std::ofstream(path) << text;
@@ -138,7 +142,8 @@ TEST(SceneErrors, AssetsAreCheckedWithTheirPath) {
   e = error_of("objects:\n  - name: a\n    mesh: nowhere.obj\n");
   EXPECT_NE(std::string(e.what()).find("nowhere.obj"), std::string::npos) << e.what();
   // not a mesh
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "hapto_scene_test";
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("hapto_scene_test_" + std::to_string(::getpid()));
   std::ofstream(dir / "junk.obj") << "not a mesh at all\n";
   e = error_of("objects:\n  - name: a\n    mesh: junk.obj\n");
   EXPECT_NE(std::string(e.what()).find("junk.obj"), std::string::npos) << e.what();
