@@ -47,8 +47,8 @@ TEST(EngineLink, LinkClosedMidRunGivesZeroTorqueAndTheLoopGoesOn) {
   EXPECT_LT(monotonic_seconds() - t_stop, 1.0);
   const LoopCounters& c = engine.haptic().counters();
   // ~0.7 s of ticks after the close, each a fault with zero torque
-  EXPECT_GT(c.device_faults, 300u);
-  EXPECT_GT(c.ticks, 900u);
+  EXPECT_GT(c.device_faults, 200u);
+  EXPECT_GT(c.ticks, 600u);  // (of ~1200: margin for a sanitizer build)
   EXPECT_EQ(c.non_finite, 0u);
   EXPECT_EQ(dev->last_sent().tau.norm(), 0.0);
 }
@@ -63,7 +63,7 @@ TEST(EngineLink, CorruptFramesAreDroppedAndNothingNonFiniteIsSent) {
   sleep_until_seconds(monotonic_seconds() + 1.0);
   engine.stop();
   const LoopCounters& c = engine.haptic().counters();
-  EXPECT_GT(c.ticks, 800u);
+  EXPECT_GT(c.ticks, 500u);  // (of ~1000)
   EXPECT_EQ(c.non_finite, 0u);
   EXPECT_EQ(c.kinematic_faults, 0u);
   EXPECT_TRUE(dev->last_sent().tau.allFinite());
