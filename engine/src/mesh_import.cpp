@@ -103,6 +103,122 @@ void check_off_header(const std::string& path, std::uintmax_t size) {
   }
 }
 
+// assimp 5.2's OFF reader (OFFLoader.cpp) drops a face line whose vertex count is 0 or
+// above 9 by decrementing the mesh's face count without counting the line as a face: more
+// such lines than the header's face count wrap the count below zero (2^32 - 1 faces), and
+// the scene is then read far out of bounds (a crash). A file that ends before its last
+// face leaves empty faces, on which the triangulation's assertion aborts. Its line reader
+// also writes one byte past its 4096-byte line buffer on longer lines. fuzz_mesh_import
+// found the first two. So the file is walked here as that reader walks it (header tokens,
+// then one line a vertex, one a face) and all three are refused. Call after
+// check_off_header (the counts fit the file).
+void check_off_face_lines(const std::string& path) {
+  std::string s = detail::read_whole_file(path);
+  const auto byte = [&](std::size_t k) { return static_cast<unsigned char>(s[k]); };
+  // assimp converts UTF-16 and UTF-32 (by their byte-order mark) to UTF-8 first and drops a
+  // UTF-8 mark; an OFF file is ASCII, so the first are refused rather than converted here
+  if (s.size() >= 2 &&
+      ((byte(0) == 0xFF && byte(1) == 0xFE) || (byte(0) == 0xFE && byte(1) == 0xFF) ||
+       (s.size() >= 4 && byte(0) == 0 && byte(1) == 0 && byte(2) == 0xFE && byte(3) == 0xFF))) {
+    throw InputError(path, 1, 1, "", "an OFF file must be ASCII text, not UTF-16 or UTF-32");
+  }
+  if (s.size() >= 3 && byte(0) == 0xEF && byte(1) == 0xBB && byte(2) == 0xBF) s.erase(0, 3);
+  // s[s.size()] is the NUL assimp appends; everything below stops at a NUL
+  const std::size_t n = s.size() + 1;
+  std::size_t i = 0;
+  const auto skip_spaces_and_line_ends = [&] {
+    while (s[i] == ' ' || s[i] == '\t' || s[i] == '\r' || s[i] == '\n') ++i;
+  };
+  const auto next_token = [&] {  // OFFLoader's NextToken: spaces, line ends, comment lines
+    skip_spaces_and_line_ends();
+    while (i < n && (s[i] == '#' || s[i] == '\n' || s[i] == '\r')) {
+      while (s[i] != '\r' && s[i] != '\n' && s[i] != '\0') ++i;
+      while (s[i] == '\r' || s[i] == '\n') ++i;
+      skip_spaces_and_line_ends();
+    }
+  };
+  const auto strtoul10 = [&](std::size_t& k) {  // digits, wrapping at 2^32 as assimp's do
+    std::uint32_t v = 0;
+    while (s[k] >= '0' && s[k] <= '9') v = v * 10u + static_cast<std::uint32_t>(s[k++] - '0');
+    return v;
+  };
+  const auto line_at = [&](std::size_t k) {
+    return 1 + static_cast<int>(
+                   std::count(s.begin(), s.begin() + static_cast<std::ptrdiff_t>(k), '\n'));
+  };
+  constexpr std::size_t kLineBuffer = 4096;  // assimp's line buffer, with its NUL
+  const auto is_line_end = [](char c) { return c == '\r' || c == '\n' || c == '\0' || c == '\f'; };
+  std::size_t line_start = 0;
+  const auto next_line = [&] {  // ParsingUtils' GetNextLine; the line starts at line_start
+    if (s[i] == '\0') return false;
+    line_start = i;
+    while (!is_line_end(s[i])) ++i;
+    if (i - line_start >= kLineBuffer - 1) {
+      throw InputError(path, line_at(line_start), 1, "",
+                       "a line of " + std::to_string(i - line_start) +
+                           " characters: OFF lines must be shorter than " +
+                           std::to_string(kLineBuffer - 1));
+    }
+    while (is_line_end(s[i]) && s[i] != '\0') ++i;
+    return true;
+  };
+  // the header: [ST][C][N][4][n]OFF [dimension] vertices faces edges; what the reader
+  // refuses (without crashing) ends the walk
+  next_token();
+  bool has_dimension = false;
+  if (i + 2 < n && s[i] == 'S' && s[i + 1] == 'T') i += 2;
+  if (i + 1 < n && s[i] == 'C') ++i;
+  if (i + 1 < n && s[i] == 'N') ++i;
+  if (i + 1 < n && s[i] == '4') ++i;
+  if (i + 1 < n && s[i] == 'n') {
+    has_dimension = true;
+    ++i;
+  }
+  if (i + 3 < n && s[i] == 'O' && s[i + 1] == 'F' && s[i + 2] == 'F') {
+    i += 3;
+    next_token();
+  } else {
+    next_token();
+    if (i + 1 >= n || s[i] < '0' || s[i] > '9') return;
+  }
+  if (has_dimension) {
+    const std::uint32_t dimensions = strtoul10(i);
+    next_token();
+    if (dimensions > 3) return;
+  }
+  next_token();
+  const std::uint32_t vertices = strtoul10(i);
+  next_token();
+  const std::uint32_t faces = strtoul10(i);
+  next_token();
+  strtoul10(i);  // edges
+  next_token();
+  if (vertices == 0 || faces == 0) return;
+  // one line a vertex, then one a face until `faces` lines had a count in 1..9
+  for (std::uint32_t v = 0; v < vertices && next_line();) ++v;
+  std::uint64_t dropped = 0;
+  std::uint32_t f = 0;
+  while (f < faces && next_line()) {
+    std::size_t k = line_start;
+    while (s[k] == ' ' || s[k] == '\t') ++k;
+    const std::uint32_t count = strtoul10(k);
+    if (count >= 1 && count <= 9) {
+      ++f;
+    } else if (++dropped > faces) {
+      throw InputError(path, line_at(line_start), 1, "",
+                       "more face lines without a vertex count of 1 to 9 than the " +
+                           std::to_string(faces) + " faces the OFF header declares");
+    }
+  }
+  // a file that ends early leaves faces without vertices, on which assimp's triangulation
+  // aborts (Debian builds it with its assertions on)
+  if (f < faces) {
+    throw InputError(path, line_at(i), 1, "",
+                     "the file ends after " + std::to_string(f) + " of the " +
+                         std::to_string(faces) + " faces the OFF header declares: truncated");
+  }
+}
+
 struct Gathered {
   TriangleMesh mesh;
   std::size_t non_triangles = 0;
@@ -149,7 +265,14 @@ void gather(const std::string& path, const aiScene* scene, const aiNode* node,
 Gathered read_with_assimp(const std::string& path, std::uintmax_t size) {
   const std::string ext = lower_extension(path);
   const std::string head = file_start(path, 8);
-  if (ext == ".off" || head.find("OFF") != std::string::npos) check_off_header(path, size);
+  // assimp reads a file as OFF by its extension or, when it finds no reader by the
+  // extension, by "off" (any case) as its first 3 bytes
+  std::string head3 = head.substr(0, 3);
+  std::transform(head3.begin(), head3.end(), head3.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  const bool off = ext == ".off" || head3 == "off";
+  if (off || head.find("OFF") != std::string::npos) check_off_header(path, size);
+  if (off) check_off_face_lines(path);
   Assimp::Importer importer;
   const aiScene* scene = importer.ReadFile(path, aiProcess_Triangulate | aiProcess_SortByPType);
   if (scene == nullptr || scene->mRootNode == nullptr) {

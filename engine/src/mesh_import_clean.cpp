@@ -61,6 +61,7 @@ Buckets bucket(std::size_t n_keys, std::size_t n_items, KeyOf key_of) {
 // sort a small range by a key, stable (insertion sort; std::stable_sort for long ranges)
 template <class It, class Less>
 void sort_small(It first, It last, Less less) {
+  if (last - first < 2) return;  // nothing to sort (and first + 1 would leave an empty range)
   if (last - first > 32) {
     std::stable_sort(first, last, less);
     return;

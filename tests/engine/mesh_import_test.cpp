@@ -498,5 +498,67 @@ TEST(MeshImport, OffHeaderDeclaringMoreThanTheFileHoldsIsRefusedAtOnce) {
   EXPECT_NE(what.find("more than a file of"), std::string::npos) << what;
 }
 
+// found by fuzz_mesh_import (fuzz/, scripts/fuzz.sh): OFF files on which assimp 5.2's
+// reader crashed or its triangulation aborted; each is now refused before assimp sees it
+TEST(MeshImport, OffFilesThatCrashAssimpAreRefusedWithTheReason) {
+  // more face lines without a vertex count of 1..9 than faces: assimp decrements its face
+  // count for each, below zero, and then reads 2^32 - 1 faces (SIGSEGV); also by content
+  // under a name assimp does not know
+  for (const char* name : {"dropped.off", "dropped.txt"}) {
+    const std::string dropped = write(name, "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\nx\ny\n");
+    const std::string what = refusal(dropped);
+    EXPECT_NE(what.find(dropped + ":7:1: more face lines without a vertex count of 1 to 9"),
+              std::string::npos)
+        << what;
+  }
+  // the fuzzer's input: face lines of an STL file pasted in after the first face
+  const std::string pasted = write(
+      "pasted.off",
+      "OFF\n# tetrahedron\n4 4 6\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1solid tetra\n facet normal "
+      "0 0 -1\n  outer loop\n   vertex 0 0 0\n   vertex 0 1 0\n   vertex 1 0 0\n  endloop\n "
+      "endfacet\n");
+  EXPECT_NE(refusal(pasted).find("more face lines without"), std::string::npos) << refusal(pasted);
+  // a file that ends before its last face: assimp leaves an empty face, on which its
+  // triangulation's assertion aborts (SIGABRT); a NUL ends the text for assimp
+  const std::string truncated =
+      write("truncated.off", "OFF\n3 2 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
+  EXPECT_NE(refusal(truncated).find("the file ends after 1 of the 2 faces the OFF header declares"),
+            std::string::npos)
+      << refusal(truncated);
+  const std::string nul = write(
+      "nul.off", std::string("OFF\n3 2 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n\0\0\0\n3 0 2 1\n", 48));
+  EXPECT_NE(refusal(nul).find("the file ends after 1 of the 2 faces"), std::string::npos)
+      << refusal(nul);
+  // a line too long for assimp's 4096-byte line buffer (it writes one byte past it)
+  const std::string long_line =
+      write("long.off", "OFF\n3 1 0\n0 0 0" + std::string(5000, ' ') + "\n1 0 0\n0 1 0\n3 0 1 2\n");
+  EXPECT_NE(refusal(long_line).find(long_line + ":3:1: a line of 5005 characters"),
+            std::string::npos)
+      << refusal(long_line);
+  // UTF-16, which assimp would convert first
+  const std::string utf16 =
+      write("utf16.off", std::string("\xFF\xFEO\0F\0F\0\n\0", 10) + std::string(8, '\0'));
+  EXPECT_NE(refusal(utf16).find("not UTF-16 or UTF-32"), std::string::npos) << refusal(utf16);
+  // what assimp reads fine still loads: comments in the header, CRLF, a UTF-8 mark, a
+  // face line it drops (fewer than the faces), a quad
+  const std::string fine = write(
+      "fine.off",
+      "\xEF\xBB\xBFOFF\r\n# a square\r\n4 2 0\r\n0 0 0\r\n1 0 0\r\n1 1 0\r\n0 1 0\r\n\r\n0\r\n"
+      "4 0 1 2 3\r\n3 0 2 3\r\n");
+  EXPECT_EQ(refusal(fine), "");
+}
+
+// found by fuzz_mesh_import under UndefinedBehaviorSanitizer: a vertex in no triangle left
+// an empty edge bucket, and sorting it formed an iterator past its end
+TEST(Cleaning, AVertexInNoTriangleLeavesAnEmptyEdgeBucket) {
+  TriangleMesh m;
+  m.vertices = {{5, 5, 5}, {0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+  m.triangles = {{1, 2, 3}};
+  const MeshCleanReport rep = clean_mesh(m);
+  EXPECT_EQ(m.triangles.size(), 1u);
+  EXPECT_EQ(rep.open_edges, 3u);
+  EXPECT_EQ(rep.non_manifold_edges, 0u);
+}
+
 }  // namespace
 }  // namespace hapto::engine

@@ -1,0 +1,45 @@
+# libFuzzer targets (HAPTO_BUILD_FUZZ=ON, clang only). scripts/fuzz.sh configures build-fuzz/
+# with -fsanitize=fuzzer-no-link,address,undefined in CMAKE_CXX_FLAGS, so the code under test
+# is coverage-instrumented and sanitized, and builds only these targets; they link
+# libFuzzer's main. docs/safety.md has how to run and reproduce.
+if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "HAPTO_BUILD_FUZZ needs clang (libFuzzer): configure with "
+                      "-DCMAKE_CXX_COMPILER=clang++, or run scripts/fuzz.sh")
+endif()
+if(NOT CMAKE_CXX_FLAGS MATCHES "fuzzer-no-link")
+  message(WARNING "HAPTO_BUILD_FUZZ: CMAKE_CXX_FLAGS lacks -fsanitize=fuzzer-no-link, so the "
+                  "libraries are not coverage-instrumented (scripts/fuzz.sh sets it)")
+endif()
+
+# the code under test, compiled here from its sources rather than by building the whole
+# hapto_device and hapto_engine libraries, so that the fuzz build stays short; a source the
+# targets come to need goes here too (the link fails until it does)
+find_package(assimp REQUIRED)
+add_library(hapto_fuzz_code STATIC
+  ${PROJECT_SOURCE_DIR}/device/src/yaml_reader.cpp
+  ${PROJECT_SOURCE_DIR}/device/src/protocol.cpp
+  ${PROJECT_SOURCE_DIR}/engine/src/scene_io.cpp
+  ${PROJECT_SOURCE_DIR}/engine/src/mesh_import.cpp
+  ${PROJECT_SOURCE_DIR}/engine/src/mesh_import_clean.cpp
+  ${PROJECT_SOURCE_DIR}/engine/src/mesh_import_ply.cpp
+  ${PROJECT_SOURCE_DIR}/engine/src/mesh_import_stl.cpp
+  ${PROJECT_SOURCE_DIR}/engine/src/triangle_mesh.cpp)
+target_include_directories(hapto_fuzz_code PUBLIC ${PROJECT_SOURCE_DIR}/device/include
+                                                  ${PROJECT_SOURCE_DIR}/engine/include)
+target_link_libraries(hapto_fuzz_code PUBLIC Eigen3::Eigen PRIVATE yaml-cpp assimp::assimp)
+hapto_warnings(hapto_fuzz_code)
+
+function(hapto_fuzzer name)
+  add_executable(${name} ${ARGN})
+  target_compile_options(${name} PRIVATE -fsanitize=fuzzer)
+  target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+  target_link_libraries(${name} PRIVATE hapto_fuzz_code)
+  hapto_warnings(${name})
+endfunction()
+
+# parse_scene_text on the input
+hapto_fuzzer(fuzz_scene fuzz_scene.cpp)
+# import_mesh (readers + cleaning) on a temporary file; the first byte picks the extension
+hapto_fuzzer(fuzz_mesh_import fuzz_mesh_import.cpp)
+# the serial frame Decoder, in chunks, with its invariants checked
+hapto_fuzzer(fuzz_serial fuzz_serial.cpp)

@@ -1,0 +1,71 @@
+// fuzz_mesh_import.cpp: import_mesh (the readers, the checks and clean_mesh) on arbitrary
+// bytes written to a temporary file.
+//
+// The first byte picks the file's extension (its value modulo the table's size, so the
+// digits '0'..'5' pick obj, stl, ply, off, glb, dae); the rest is the file. Expected
+// outcome for bad input: hapto::InputError. Anything else (a crash, another exception
+// escaping, a leak, a timeout, an allocation above the fuzzer's limit) is a finding.
+#include <unistd.h>
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+
+#include "hapto/device/yaml_reader.hpp"
+#include "hapto/engine/mesh_import.hpp"
+
+namespace {
+
+// our readers (PLY, binary STL) and assimp's (OBJ, ASCII STL, OFF, glTF binary, COLLADA)
+constexpr std::array<const char*, 6> kExtensions = {".obj", ".stl", ".ply", ".off", ".glb", ".dae"};
+
+// one scratch file per extension and process, removed at exit
+struct Scratch {
+  std::filesystem::path dir = std::filesystem::temp_directory_path() /
+                              ("hapto_fuzz_mesh_" + std::to_string(static_cast<long>(getpid())));
+  Scratch() { std::filesystem::create_directories(dir); }
+  ~Scratch() {
+    std::error_code ec;
+    std::filesystem::remove_all(dir, ec);
+  }
+};
+
+std::string write_input(const char* extension, const std::uint8_t* data, std::size_t size) {
+  static const Scratch scratch;
+  const std::string path = (scratch.dir / (std::string("input") + extension)).string();
+  std::FILE* f = std::fopen(path.c_str(), "wb");
+  if (f == nullptr) __builtin_trap();  // the scratch folder must be writable
+  if (size > 0 && std::fwrite(data, 1, size, f) != size) __builtin_trap();
+  std::fclose(f);
+  return path;
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  if (size == 0) return 0;
+  const char* extension = kExtensions[data[0] % kExtensions.size()];
+  const std::string path = write_input(extension, data + 1, size - 1);
+  try {
+    hapto::engine::MeshCleanReport report;
+    const hapto::engine::TriangleMesh mesh = hapto::engine::import_mesh(path, {}, &report);
+    // what import_mesh promises of a mesh it returns
+    if (mesh.triangles.empty() || mesh.vertex_normals.size() != mesh.vertices.size()) {
+      __builtin_trap();
+    }
+    for (const auto& t : mesh.triangles) {
+      for (const std::uint32_t v : t) {
+        if (v >= mesh.vertices.size()) __builtin_trap();
+      }
+    }
+    for (const auto& v : mesh.vertices) {
+      if (!v.allFinite()) __builtin_trap();
+    }
+  } catch (const hapto::InputError&) {
+    // refused, naming the path: the expected outcome for bad input
+  }
+  return 0;
+}
