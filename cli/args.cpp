@@ -1,6 +1,8 @@
 // args.cpp: flag parsing with located errors.
 #include "cli/args.hpp"
 
+#include <cstdio>
+
 #include <cmath>
 #include <sstream>
 
@@ -112,6 +114,15 @@ Eigen::Vector3d Args::vec3(const std::string& flag) const {
     throw UsageError(flag + ": expected three comma-separated numbers, got '" + s + "'");
   }
   return v;
+}
+
+void Args::frame_size(int& width, int& height) const {
+  if (!has("--size")) return;
+  const std::string s = text("--size");
+  if (std::sscanf(s.c_str(), "%dx%d", &width, &height) != 2 || width < 16 || height < 16 ||
+      width > 7680 || height > 4320) {
+    throw UsageError("--size: expected WxH between 16x16 and 7680x4320, got '" + s + "'");
+  }
 }
 
 }  // namespace hapto::cli

@@ -41,6 +41,8 @@ class Args {
   // "A,B,C" into three numbers
   Eigen::Vector3d vec3(const std::string& flag) const;
   const std::vector<std::string>& positional() const { return positional_; }
+  // --size WxH (16x16 .. 7680x4320) into width and height, kept when the flag is absent
+  void frame_size(int& width, int& height) const;
 
  private:
   std::string command_;

@@ -118,13 +118,7 @@ int run_run_command(const std::vector<std::string>& argv) {
     throw UsageError("--duration: expected 0 < S <= 86400 seconds");
   }
   int width = 640, height = 480;
-  if (args.has("--size")) {
-    const std::string s = args.text("--size");
-    if (std::sscanf(s.c_str(), "%dx%d", &width, &height) != 2 || width < 16 || height < 16 ||
-        width > 7680 || height > 4320) {
-      throw UsageError("--size: expected WxH between 16x16 and 7680x4320, got '" + s + "'");
-    }
-  }
+  args.frame_size(width, height);
   const std::string out = args.text("--out", "hapto-out/run");
   std::filesystem::create_directories(out);
 

@@ -12,6 +12,8 @@
 
 #include <gtest/gtest.h>
 
+#include "run_hapto.hpp"
+
 #include "cli/scene_run.hpp"
 #include "hapto/device/yaml_reader.hpp"
 #include "hapto/engine/scene_model.hpp"
@@ -22,23 +24,8 @@
 
 namespace {
 
-struct Result {
-  int status = -1;
-  std::string out;  // stdout and stderr together
-};
-
-Result run(const std::string& args) {
-  const std::string cmd = std::string(HAPTO_BINARY_DIR) + "/bin/hapto " + args + " 2>&1";
-  Result r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (p == nullptr) return r;
-  std::array<char, 4096> buf{};
-  std::size_t n = 0;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
-  const int st = pclose(p);
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
-}
+using hapto_test::Result;
+using hapto_test::run;
 
 // the numbers of a JSON array value "key": [a, b, c] (flat arrays only)
 std::vector<double> json_numbers(const std::string& json, const std::string& key) {

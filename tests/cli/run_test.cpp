@@ -24,6 +24,8 @@
 
 #include <gtest/gtest.h>
 
+#include "run_hapto.hpp"
+
 #include "cli/run_command.hpp"
 #include "hapto/engine/recording.hpp"
 #include "hapto/engine/replay.hpp"
@@ -34,24 +36,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-  int status = -1;
-  std::string out;
-};
-
-Result run(const std::string& args, const std::string& env = "") {
-  const std::string cmd =
-      env + " " + std::string(HAPTO_BINARY_DIR) + "/bin/hapto " + args + " 2>&1";
-  Result r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (p == nullptr) return r;
-  std::array<char, 4096> buf{};
-  std::size_t n = 0;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
-  const int st = pclose(p);
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
-}
+using hapto_test::Result;
+using hapto_test::run;
 
 std::string read_file(const fs::path& p) {
   std::ifstream f(p);
