@@ -11,10 +11,14 @@ jobs=${HAPTO_JOBS:-$(nproc 2>/dev/null || echo 2)}
 case "$kind" in
   asan)
     flags="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined"
+    # -O1 and line tables only: the instrumented build compiles in half the time of -O2 -g,
+    # and the reports still give file and line
+    opt="-O1 -g1"
     # the whole suite: every test program, the examples, hapto and the emulator (the
     # default target, benchmarks off)
     targets=()
     filter=""
+    exclude=""
     export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
     export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
     # leaks inside assimp itself are known (scripts/lsan.supp); ours are findings
@@ -22,12 +26,20 @@ case "$kind" in
     ;;
   tsan)
     flags="-fsanitize=thread -fno-omit-frame-pointer"
-    targets=(engine_tests dual_rate_tests serial_tests render_tests device_tests hapto-emulator)
+    opt="-O2 -g1"
+    targets=(engine_tests dual_rate_tests serial_tests render_tests device_tests hapto-emulator
+             example_capture)
     # the tests that run threads: the loop thread, the triple buffer, the pty link, the
     # frame writer, the experiments on two threads, the dual-rate engine (suites named
     # *DualRate* or *Engine*)
     filter="HapticLoop|TripleBuffer|Serial|Emulator|FrameWriter|Capture|GravityExperiment|StaticExperiment|DualRate|Engine"
-    export TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1
+    # left out: the tests that hold a 1 kHz real-time pace (the simulated device's plant runs
+    # slower than real time under TSan, so the pace breaks, not the code), a second run of
+    # the same parallel gravity experiment, and the minute of simulated time of the grasped
+    # body (the other dual-rate tests run the same threads)
+    exclude="install_consumer|ThreadKeeps|RealTimeRun|GravityExperiment\\.Fig10|GraspedBodyEnergy"
+    # races inside Mesa's llvmpipe (not instrumented) are not ours (scripts/tsan.supp)
+    export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$PWD/scripts/tsan.supp"
     ;;
   *)
     echo "sanitize.sh: unknown kind '$kind' (asan or tsan)" >&2
@@ -38,7 +50,8 @@ dir=build-$kind
 # warnings are errors in the normal build; sanitizer builds of libstdc++ raise false
 # maybe-uninitialized warnings, so they only warn here
 cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DHAPTO_WERROR=OFF -DHAPTO_BUILD_BENCH=OFF \
-      -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="$flags" >/dev/null
+      -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="$opt -DNDEBUG" \
+      -DCMAKE_EXE_LINKER_FLAGS="$flags" >/dev/null
 if [ ${#targets[@]} -gt 0 ]; then
   cmake --build "$dir" -j"$jobs" --target "${targets[@]}"
 else
@@ -46,13 +59,15 @@ else
 fi
 cd "$dir"
 if [ -n "$filter" ]; then
-  ctest --output-on-failure -j"$jobs" -R "$filter" -E "install_consumer"
+  ctest --output-on-failure -j"$jobs" -R "$filter" -E "$exclude"
 else
   # the allocation-counting tests (tick_alloc_tests is built but not run) replace or count
   # operator new, which ASan owns; the minutes-long experiment and million-triangle runs,
   # the assimp test-model run (its children limit their address space, which ASan's shadow
   # memory does not fit), and the tests that hold a 1 kHz real-time pace (ASan's slowdown
-  # breaks the pace, not the code) stay in the normal pass
+  # breaks the pace, not the code) stay in the normal pass, and so do the minute of
+  # simulated time of the grasped body and the delta-axes passivity sweep (3 and 2 minutes
+  # here; shorter dual-rate and passivity tests run the same code)
   ctest --output-on-failure -j"$jobs" \
-        -E "install_consumer|HapticTick|AllocateNothing|Experiment|GravityCompensation|EnergyBalance|MainJob|Robustness|AssimpTestModels|Million|RealTime|ThreadKeeps|StalledPhysics|SerialLink|Cli\\.Capture|Cli\\.Eval"
+        -E "install_consumer|HapticTick|AllocateNothing|Experiment|GravityCompensation|EnergyBalance|MainJob|Robustness|AssimpTestModels|Million|RealTime|ThreadKeeps|StalledPhysics|GraspedBodyEnergy|PassivityDevice\\.DeltaAxes|SerialLink|Cli\\.Capture|Cli\\.Eval"
 fi
