@@ -71,6 +71,16 @@ render::RenderModelDef render_model_for(const engine::SceneModel& scene,
   render::RenderModelDef def;
   const engine::SceneDef& s = scene.def;
   if (scene_object_of) scene_object_of->clear();
+  // a render object drawing `mesh` where scene object i is
+  const auto add_object = [&](render::MeshDef mesh, int i) {
+    render::ObjectDef obj;
+    obj.name = mesh.name;
+    obj.mesh = static_cast<int>(def.meshes.size());
+    obj.pose = s.objects[static_cast<std::size_t>(i)].X_WO;
+    def.meshes.push_back(std::move(mesh));
+    def.objects.push_back(obj);
+    if (scene_object_of) scene_object_of->push_back(i);
+  };
   for (std::size_t i = 0; i < s.objects.size(); ++i) {
     const engine::ObjectDef& o = s.objects[i];
     if (o.source == engine::ObjectDef::Source::primitive && o.body.dynamic &&
@@ -84,13 +94,7 @@ render::RenderModelDef render_model_for(const engine::SceneModel& scene,
                       : p.kind == engine::ShapeKind::box
                           ? render::make_box(p.half_extent)
                           : render::make_capsule(p.radius, p.half_length);
-      render::ObjectDef obj;
-      obj.name = o.name;
-      obj.mesh = static_cast<int>(def.meshes.size());
-      obj.pose = o.X_WO;
-      def.meshes.push_back(std::move(mesh));
-      def.objects.push_back(obj);
-      if (scene_object_of) scene_object_of->push_back(static_cast<int>(i));
+      add_object(std::move(mesh), static_cast<int>(i));
       continue;
     }
     if (o.source == engine::ObjectDef::Source::primitive) {
@@ -155,13 +159,7 @@ render::RenderModelDef render_model_for(const engine::SceneModel& scene,
       mesh.geometry =
           decimated(std::move(mesh.geometry), static_cast<std::size_t>(o.display.decimate_to));
     }
-    render::ObjectDef obj;
-    obj.name = o.name;
-    obj.mesh = static_cast<int>(def.meshes.size());
-    obj.pose = o.X_WO;
-    def.meshes.push_back(std::move(mesh));
-    def.objects.push_back(obj);
-    if (scene_object_of) scene_object_of->push_back(static_cast<int>(i));
+    add_object(std::move(mesh), static_cast<int>(i));
   }
   for (const engine::WallDef& w : s.walls) {
     render::WallDef rw;

@@ -18,6 +18,7 @@ add_library(hapto_device STATIC
   src/identification.cpp
   src/kinematics.cpp
   src/model_io.cpp
+  src/parallel_for.cpp
   src/reference_dynamics.cpp
   src/reference_model.cpp
   src/report.cpp

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "eval_parallel.hpp"
 #include "hapto/device/evaluation.hpp"
+#include "hapto/device/parallel_for.hpp"
 
 namespace hapto::device {
 
@@ -117,7 +117,7 @@ TrackingAxis tracking_axis(const DeviceFactory& make, int axis, const EvalDef& d
 
 StaticResult run_static_experiment(const DeviceFactory& make, const EvalDef& def) {
   StaticResult out;
-  detail::parallel_for(3, def.threads, [&](int axis) {
+  parallel_for(3, def.threads, [&](int axis) {
     out.axes[static_cast<std::size_t>(axis)] = static_axis(make, axis, def);
   });
   for (std::size_t a = 0; a < 3; ++a) {
@@ -129,7 +129,7 @@ StaticResult run_static_experiment(const DeviceFactory& make, const EvalDef& def
 
 TrackingResult run_tracking_experiment(const DeviceFactory& make, const EvalDef& def) {
   TrackingResult out;
-  detail::parallel_for(3, def.threads, [&](int axis) {
+  parallel_for(3, def.threads, [&](int axis) {
     out.axes[static_cast<std::size_t>(axis)] = tracking_axis(make, axis, def);
   });
   return out;

@@ -3,9 +3,9 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "eval_parallel.hpp"
 #include "hapto/device/evaluation.hpp"
 #include "hapto/device/kinematics.hpp"
+#include "hapto/device/parallel_for.hpp"
 #include "hapto/device/report.hpp"
 #include "hapto/device/workspace.hpp"
 
@@ -120,7 +120,7 @@ GravityResult run_gravity_experiment(const DeviceFactory& make, const EvalDef& d
   points.push_back(fig10_point());
   const int n = static_cast<int>(points.size());
   std::vector<PointRun> runs(static_cast<std::size_t>(2 * n));
-  detail::parallel_for(2 * n, def.threads, [&](int job) {
+  parallel_for(2 * n, def.threads, [&](int job) {
     const int i = job / 2;
     const bool identified = job % 2 == 1;
     runs[static_cast<std::size_t>(job)] =

@@ -67,16 +67,14 @@ FkResult forward_kinematics(const DeltaGeometry& g, const Eigen::Vector3d& alpha
     return out;
   }
   Eigen::Vector3d p;
-  if (!forward_kinematics_t<double>(g, alpha, p)) {
+  double height = 0.0;  // of p above the plane of the centres
+  if (!forward_kinematics_t<double>(g, alpha, p, &height)) {
     out.status = KinStatus::unreachable;
     return out;
   }
   out.p = p;
   // platform (nearly) in the plane of the centres: the x direction is lost
-  const Eigen::Vector3d s0 = sphere_centre(g, 0, alpha[0]);
-  const Eigen::Vector3d n =
-      (sphere_centre(g, 1, alpha[1]) - s0).cross(sphere_centre(g, 2, alpha[2]) - s0).normalized();
-  if (std::abs(n.dot(p - s0)) < kFkSingularRel * g.l) out.status = KinStatus::singular;
+  if (std::abs(height) < kFkSingularRel * g.l) out.status = KinStatus::singular;
   return out;
 }
 
@@ -121,9 +119,14 @@ Eigen::Matrix3d jacobian(const DeltaGeometry& g, const Eigen::Vector3d& alpha,
   Eigen::Matrix3d V;
   Eigen::Vector3d d;
   for (int i = 0; i < 3; ++i) {
-    const Eigen::Vector3d v = p - sphere_centre(g, i, alpha[i]);
+    // s_i and ds_i/dalpha_i from one sine and cosine (the tick's hot path)
+    const double sa = std::sin(alpha[i]), ca = std::cos(alpha[i]);
+    const Eigen::Matrix3d& Rx = chain_rotation(i);
+    const Eigen::Vector3d s_i = Rx * Eigen::Vector3d(g.R * sa, 0.0, (g.a - g.b) + g.R * ca);
+    const Eigen::Vector3d ds_i = Rx * Eigen::Vector3d(g.R * ca, 0.0, -g.R * sa);
+    const Eigen::Vector3d v = p - s_i;
     V.row(i) = v.transpose();
-    d[i] = v.dot(sphere_centre_d(g, i, alpha[i]));
+    d[i] = v.dot(ds_i);
   }
   return V.inverse() * d.asDiagonal();
 }

@@ -29,6 +29,7 @@ HapticWorld::HapticWorld(HapticWorldDef def) : def_(std::move(def)) {
   for (const MeshObjectDef& m : def_.meshes) X_MW_.push_back(m.X_WM.inverse());
   const auto n = static_cast<std::size_t>(object_count());
   enabled_.assign(n, 1);
+  movable_.assign(n, 0);
   culled_.assign(n, 0);
   always_.v.reserve(n);
 
@@ -71,6 +72,7 @@ HapticWorld::HapticWorld(HapticWorldDef def) : def_(std::move(def)) {
 
 void HapticWorld::set_movable(int object) noexcept {
   if (object < 0 || object >= object_count()) return;
+  movable_[static_cast<std::size_t>(object)] = 1;
   auto& c = culled_[static_cast<std::size_t>(object)];
   if (!c) return;
   c = 0;

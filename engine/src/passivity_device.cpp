@@ -11,6 +11,7 @@
 #include <Eigen/LU>
 
 #include "hapto/device/kinematics.hpp"
+#include "hapto/device/parallel_for.hpp"
 #include "hapto/device/reference_dynamics.hpp"
 #include "hapto/engine/passivity_exact.hpp"
 #include "hapto/engine/passivity_sweep.hpp"
@@ -241,7 +242,7 @@ std::vector<DeviceAxisResult> find_device_k_stable_axes(const device::DeviceMode
                                                         const std::vector<int>& axes, int threads,
                                                         double rel_tol) {
   std::vector<DeviceAxisResult> out(axes.size());
-  parallel_for(static_cast<int>(axes.size()), threads, [&](int i) {
+  device::parallel_for(static_cast<int>(axes.size()), threads, [&](int i) {
     DeviceAxisDef d = def;
     d.axis = axes[static_cast<std::size_t>(i)];
     out[static_cast<std::size_t>(i)] = find_device_k_stable(model, d, rel_tol);

@@ -2,37 +2,13 @@
 #include "hapto/engine/passivity_sweep.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
-#include <exception>
-#include <mutex>
 #include <stdexcept>
-#include <thread>
 
+#include "hapto/device/parallel_for.hpp"
 #include "hapto/engine/passivity_exact.hpp"
 
 namespace hapto::engine::passivity {
-
-void parallel_for(int n, int threads, const std::function<void(int)>& job) {
-  std::atomic<int> next{0};
-  std::exception_ptr error;
-  std::mutex error_mutex;
-  const auto worker = [&] {
-    for (int i = next++; i < n; i = next++) {
-      try {
-        job(i);
-      } catch (...) {
-        const std::lock_guard<std::mutex> lock(error_mutex);
-        if (!error) error = std::current_exception();
-      }
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < std::min(threads, n); ++t) pool.emplace_back(worker);
-  worker();
-  for (std::thread& t : pool) t.join();
-  if (error) std::rethrow_exception(error);
-}
 
 namespace {
 
@@ -64,7 +40,7 @@ void fill_map(const PlantDef& plant, const std::vector<RenderDef>& rows, const C
   out.stable.assign(out.growth.size(), 0);
   std::vector<int> runs(static_cast<std::size_t>(ny + nk * ny), 0);
   // the row boundaries first (the longest jobs), then the cells
-  parallel_for(ny + nk * ny, map.threads, [&](int job) {
+  device::parallel_for(ny + nk * ny, map.threads, [&](int job) {
     const std::size_t uj = static_cast<std::size_t>(job);
     if (job < ny) {
       const Boundary b = find_k_stable(plant, rows[uj], run, map.search);

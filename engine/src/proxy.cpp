@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include <Eigen/LU>
+#include <Eigen/LU>  // Matrix3d::inverse, determinant
 
 namespace hapto::engine {
 
@@ -18,28 +18,46 @@ bool satisfies(const Eigen::Vector3d& x, const ConstraintPlane* planes, int coun
 }
 
 // projection of goal onto the intersection of the planes in `subset` (a bit mask);
-// false when they are dependent or a multiplier is negative (the plane would pull)
+// false when they are dependent or a multiplier is negative (the plane would pull).
+// Closed form on fixed-size matrices: nothing is allocated
 bool project_subset(const Eigen::Vector3d& goal, const ConstraintPlane* planes, int count,
                     int subset, Eigen::Vector3d& x) {
-  Eigen::Matrix3d N = Eigen::Matrix3d::Zero();
-  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  Eigen::Vector3d n[3];
+  double c[3];
   int k = 0;
   for (int i = 0; i < count; ++i) {
     if (!(subset & (1 << i))) continue;
-    N.col(k) = planes[i].normal;
+    n[k] = planes[i].normal;
     c[k] = planes[i].normal.dot(planes[i].point);
     ++k;
   }
-  // x = goal + N l with N^T x = c  =>  (N^T N) l = c - N^T goal, l >= 0
-  const auto Nk = N.leftCols(k);
-  const Eigen::MatrixXd G = Nk.transpose() * Nk;
-  const Eigen::VectorXd rhs = c.head(k) - Nk.transpose() * goal;
-  Eigen::FullPivLU<Eigen::MatrixXd> lu(G);
-  if (lu.rank() < k) return false;
-  const Eigen::VectorXd l = lu.solve(rhs);
+  // x = goal + sum l_i n_i with n_j . x = c_j  =>  G l = r, G = N^T N (the Gram matrix)
+  Eigen::Matrix3d G = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d r = Eigen::Vector3d::Zero();
+  for (int i = 0; i < k; ++i) {
+    r[i] = c[i] - n[i].dot(goal);
+    for (int j = 0; j < k; ++j) G(i, j) = n[i].dot(n[j]);
+  }
+  // dependent planes: a (near-)singular Gram matrix, relative to its diagonal
+  constexpr double kDependent = 1e-14;
+  Eigen::Vector3d l = Eigen::Vector3d::Zero();
+  if (k == 1) {
+    if (!(G(0, 0) > 0.0)) return false;
+    l[0] = r[0] / G(0, 0);
+  } else if (k == 2) {
+    const double det = G(0, 0) * G(1, 1) - G(0, 1) * G(1, 0);
+    if (!(det > kDependent * G(0, 0) * G(1, 1))) return false;
+    l[0] = (G(1, 1) * r[0] - G(0, 1) * r[1]) / det;
+    l[1] = (G(0, 0) * r[1] - G(1, 0) * r[0]) / det;
+  } else {
+    const double det = G.determinant();
+    if (!(det > kDependent * G(0, 0) * G(1, 1) * G(2, 2))) return false;
+    l = G.inverse() * r;
+  }
   for (int i = 0; i < k; ++i)
     if (l[i] < 0.0) return false;
-  x = goal + Nk * l;
+  x = goal;
+  for (int i = 0; i < k; ++i) x += l[i] * n[i];
   return true;
 }
 
@@ -80,27 +98,36 @@ bool sweep_sphere(const HapticWorld& world, const ProxyDef& def, double tol,
       continue;
     }
     // the touching point between free (distance >= r) and q (< r): regula falsi on the
-    // distance, which is nearly linear over half a radius
+    // distance, which is nearly linear over half a radius, with the Illinois rule (the end
+    // kept twice has its value halved) so a curved surface does not stall one end
     // (free lies at most a step beyond r from the surface: query that far)
     const double qr = r + step + 4.0 * tol;
     Eigen::Vector3d lo = free, hi = q;
-    double f_lo = world.closest(lo, qr).distance - (r + tol);
-    double f_hi = c.distance - (r + tol);
+    WorldClosest c_lo = world.closest(lo, qr);
+    double f_lo = c_lo.distance - (r + tol);
+    // the values interpolated, Illinois-weighted (f_lo itself is the stopping test)
+    double w_lo = f_lo, w_hi = c.distance - (r + tol);
+    int last_kept = 0;  // the end the last step kept: +1 lo, -1 hi
     for (int it = 0; it < 8 && f_lo > tol; ++it) {
-      const double t = f_lo / (f_lo - f_hi);
+      const double t = w_lo / (w_lo - w_hi);
       const Eigen::Vector3d mid = lo + t * (hi - lo);
       const WorldClosest cm = world.closest(mid, qr);
       const double f = cm.distance - (r + tol);
       if (f >= 0.0) {
         lo = mid;
-        f_lo = f;
+        f_lo = w_lo = f;
+        c_lo = cm;
+        if (last_kept == -1) w_hi *= 0.5;
+        last_kept = -1;
       } else {
         hi = mid;
-        f_hi = f;
+        w_hi = f;
+        if (last_kept == 1) w_lo *= 0.5;
+        last_kept = 1;
       }
     }
     stop = lo;
-    contact = world.closest(lo, qr);
+    contact = c_lo;
     return contact.found;
   }
   stop = free;
@@ -110,8 +137,12 @@ bool sweep_sphere(const HapticWorld& world, const ProxyDef& def, double tol,
 void sphere_step(const HapticWorld& world, const ProxyDef& def, const Eigen::Vector3d& x_d,
                  ProxyState& s, double tol) {
   Eigen::Vector3d p = s.position;
-  // surfaces the sphere already touches constrain it from the start
-  const WorldClosest touching = world.closest(p, def.radius + 2.0 * tol);
+  // surfaces the sphere already touches constrain it from the start; "touches" reaches 2 %
+  // of the radius out, since a sphere that slid along a tangent plane of a convex surface
+  // last tick is a little off it now (by slide^2 / 2R), and finding that surface again by
+  // a sweep and a regula falsi costs ten closest-point queries instead of one
+  const WorldClosest touching =
+      world.closest(p, def.radius + std::max(2.0 * tol, 0.02 * def.radius));
   const bool leaving = touching.found && !world.material(touching.object).two_sided &&
                        touching.normal.dot(x_d - p) > 0.0;
   if (touching.found && !leaving)
@@ -162,7 +193,19 @@ void proxy_step(const HapticWorld& world, const ProxyDef& def, const Eigen::Vect
   const double tol = def.tolerance_rel * world.scale();
   if (!x_d.allFinite()) return;  // keep the proxy where it is
   const Eigen::Vector3d start = s.position;
-  s.plane_count = 0;
+  // the point proxy starts from last tick's planes on static, enabled objects: resting on a
+  // face, it then needs one cast along it instead of two (finding the face again first);
+  // planes of moving bodies are found afresh (their surfaces moved), and the sphere proxy
+  // finds the surfaces it touches by a closest-point query
+  int carried = 0;
+  for (int i = 0; i < s.plane_count && def.radius <= 0.0; ++i) {
+    const ConstraintPlane& c = s.planes[static_cast<std::size_t>(i)];
+    if (c.object < 0 || c.object >= world.object_count() || world.movable(c.object) ||
+        !world.enabled(c.object))
+      continue;
+    s.planes[static_cast<std::size_t>(carried++)] = c;
+  }
+  s.plane_count = carried;
   s.iterations = 0;
   Eigen::Vector3d p = s.position;
 
@@ -185,7 +228,13 @@ void proxy_step(const HapticWorld& world, const ProxyDef& def, const Eigen::Vect
       const ConstraintPlane& last = s.planes[static_cast<std::size_t>(s.plane_count - 1)];
       if (world.over_triangle(last.object, last.triangle, p)) break;  // still on its face
       const WorldHit down = world.cast(p, x_d);
-      if (!down.hit || down.t * (x_d - p).norm() <= 4.0 * tol) break;
+      if (!down.hit) {
+        // nothing below: it slid off the surface's end, and the hand is free
+        p = x_d;
+        s.plane_count = 0;
+        break;
+      }
+      if (down.t * (x_d - p).norm() <= 4.0 * tol) break;
       s.plane_count = 0;
       Eigen::Vector3d n = down.normal;
       if (n.dot(x_d - p) > 0.0) n = -n;
@@ -265,7 +314,10 @@ ContactForce contact_force(const HapticWorld& world, const ProxyState& s,
       shading = shading || m.force_shading;
       n += c.normal;
       // shaded where the proxy is now, not where the sweep first met the face
-      ns += world.shaded_normal(c.object, c.triangle, s.position, c.normal);
+      if (m.force_shading)
+        ns += world.shaded_normal(c.object, c.triangle, s.position, c.normal);
+      else
+        ns += c.normal;
     }
     n.normalize();
     Eigen::Vector3d f = K * (s.position - x_d);

@@ -1,15 +1,16 @@
 // touch_probe.cpp: press, slide, measure.
 #include "hapto/engine/touch_probe.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <memory>
+#include <vector>
 
 #include "hapto/device/gravity.hpp"
 #include "hapto/device/kinematics.hpp"
 #include "hapto/device/model_io.hpp"
 #include "hapto/engine/proxy.hpp"
-#include "hapto/engine/tick_stats.hpp"
 
 namespace hapto::engine {
 
@@ -36,7 +37,10 @@ TouchResult run_touch_probe(const TriangleMesh& mesh, const TouchDef& def) {
   pdef.radius = def.proxy_radius;
   ProxyState s;
   s.position = Eigen::Vector3d(0, 0, R + 0.005 + def.proxy_radius);
-  auto ticks = std::make_unique<DurationHistogram>();  // 400 kB: not on the stack
+  // every sliding tick's time, for exact quantiles (the loop's 0.1 us histogram would
+  // round sub-microsecond ticks to its bins)
+  std::vector<double> ticks;
+  ticks.reserve(static_cast<std::size_t>(std::max(0, def.ticks)));
   double sum_f = 0.0;
   long n_f = 0;
   const int total = def.press_ticks + def.ticks;
@@ -65,7 +69,7 @@ TouchResult run_touch_probe(const TriangleMesh& mesh, const TouchDef& def) {
     const auto t1 = std::chrono::steady_clock::now();
     if (!tau.allFinite()) ++out.contact_lost_ticks;
     if (k < def.press_ticks) continue;
-    ticks->record(std::chrono::duration<double>(t1 - t0).count());
+    ticks.push_back(std::chrono::duration<double>(t1 - t0).count());
     // against K times the distance to the facets (untimed)
     if (!s.in_contact) {
       ++out.contact_lost_ticks;
@@ -80,9 +84,18 @@ TouchResult run_touch_probe(const TriangleMesh& mesh, const TouchDef& def) {
       out.force_rel_error_max = std::max(out.force_rel_error_max, std::abs(got - expect) / expect);
   }
   out.force_mean_n = n_f ? sum_f / static_cast<double>(n_f) : 0.0;
-  out.tick_us_p50 = 1e6 * ticks->quantile(0.5);
-  out.tick_us_p99 = 1e6 * ticks->quantile(0.99);
-  out.tick_us_max = 1e6 * ticks->max();
+  if (!ticks.empty()) {
+    // the q-quantile: the sample at rank ceil(q n) - 1 of the sorted times
+    const auto quantile = [&](double q) {
+      const auto n = static_cast<double>(ticks.size());
+      const auto k = static_cast<std::ptrdiff_t>(std::max(0.0, std::ceil(q * n) - 1.0));
+      std::nth_element(ticks.begin(), ticks.begin() + k, ticks.end());
+      return ticks[static_cast<std::size_t>(k)];
+    };
+    out.tick_us_p50 = 1e6 * quantile(0.5);
+    out.tick_us_p99 = 1e6 * quantile(0.99);
+    out.tick_us_max = 1e6 * *std::max_element(ticks.begin(), ticks.end());
+  }
   return out;
 }
 

@@ -18,6 +18,7 @@
 #include <gtest/gtest.h>
 
 #include "hapto/device/model_io.hpp"
+#include "hapto/device/parallel_for.hpp"
 #include "hapto/engine/passivity_device.hpp"
 #include "hapto/engine/passivity_exact.hpp"
 #include "hapto/engine/passivity_search.hpp"
@@ -311,7 +312,7 @@ TEST(PassivityDevice, DeltaAxesAgreeWithTheOneDofPrediction) {
   for (int axis = 0; axis < 3; ++axis)
     for (const bool ideal : {true, false})
       for (const double f : {0.95, 1.05}) jobs.push_back({axis, ideal, f});
-  parallel_for(static_cast<int>(jobs.size()), 2, [&](int i) {
+  device::parallel_for(static_cast<int>(jobs.size()), 2, [&](int i) {
     Job& j = jobs[static_cast<std::size_t>(i)];
     DeviceAxisDef def;
     def.axis = j.axis;

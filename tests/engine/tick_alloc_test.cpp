@@ -1,32 +1,102 @@
 // tick_alloc_test.cpp: the haptic tick allocates nothing.
 //
-// This test binary replaces the global operator new to count allocations; after a
-// warm-up the counter must not move over thousands of ticks in contact with a mesh.
+// This test binary replaces malloc and its kin (glibc lets a program define them; the
+// originals stay reachable as __libc_*) to count allocations: operator new, Eigen's
+// dynamic matrices and C code all end there. After a warm-up the counter must not move
+// over thousands of ticks in contact with a mesh.
+#include <algorithm>
 #include <atomic>
+#include <cmath>
+#include <cstddef>
 #include <cstdlib>
-#include <new>
+#include <memory>
 
 #include <gtest/gtest.h>
 
 #include "hapto/device/model_io.hpp"
 #include "hapto/device/sim_device.hpp"
 #include "hapto/engine/haptic_loop.hpp"
+#include "hapto/engine/proxy.hpp"
 #include "hapto/engine/recording.hpp"
 
 namespace {
 std::atomic<long> g_allocations{0};
 }
 
-void* operator new(std::size_t n) {
+extern "C" {
+void* __libc_malloc(std::size_t n);
+void* __libc_calloc(std::size_t n, std::size_t size);
+void* __libc_realloc(void* p, std::size_t n);
+void* __libc_memalign(std::size_t alignment, std::size_t n);
+
+void* malloc(std::size_t n) {
   g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
+  return __libc_malloc(n);
 }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void* calloc(std::size_t n, std::size_t size) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  return __libc_calloc(n, size);
+}
+void* realloc(void* p, std::size_t n) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  return __libc_realloc(p, n);
+}
+void* aligned_alloc(std::size_t alignment, std::size_t n) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  return __libc_memalign(alignment, n);
+}
+int posix_memalign(void** out, std::size_t alignment, std::size_t n) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  *out = __libc_memalign(alignment, n);
+  return *out != nullptr ? 0 : 12;  // ENOMEM
+}
+}
 
 namespace hapto::engine {
 namespace {
+
+// the counter sees what the tests below must not do: an Eigen dynamic matrix allocates
+// through malloc, not operator new
+TEST(HapticTick, TheCounterSeesEigenAndOperatorNew) {
+  const long before = g_allocations.load();
+  {
+    Eigen::MatrixXd m = Eigen::MatrixXd::Identity(3, 3);
+    auto v = std::make_unique<int>(1);
+    EXPECT_EQ(m.trace() + *v, 4.0);
+  }
+  EXPECT_GE(g_allocations.load() - before, 2);
+}
+
+//   +--------+
+//   |    o <-+-- proxy pushed into the inner corner, then slid along the edges
+//   |        |   (inside of a closed box: one, two and three planes at once)
+//   +--------+
+// Properties: the proxy steps allocate nothing while one to three planes are active.
+TEST(HapticTick, ProxyAllocatesNothingWithOneToThreePlanes) {
+  const double h = 0.02;
+  HapticWorldDef def;
+  Material mat;
+  mat.static_friction = 0.3;
+  mat.dynamic_friction = 0.2;
+  def.meshes.push_back(
+      {std::make_shared<const MeshBvh>(make_box({h, h, h})), Eigen::Isometry3d::Identity(), mat});
+  const HapticWorld world(std::move(def));
+  ProxyState s;
+  int most_planes = 0;
+  auto step = [&](int k) {
+    // out through a face, an edge and a corner in turn, circling
+    const double a = 0.01 * k;
+    const Eigen::Vector3d goal(h + 0.003 * std::cos(a), h + 0.003 * std::sin(1.3 * a),
+                               (k / 300) % 2 ? h + 0.002 : 0.0);
+    proxy_step(world, ProxyDef{}, goal, s);
+    most_planes = std::max(most_planes, s.plane_count);
+  };
+  for (int k = 0; k < 300; ++k) step(k);  // warm-up
+  const long before = g_allocations.load();
+  for (int k = 300; k < 3300; ++k) step(k);
+  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(most_planes, 3);
+}
 
 TEST(HapticTick, AllocatesNothingInContact) {
   const device::DeviceModel m = device::default_device_model();

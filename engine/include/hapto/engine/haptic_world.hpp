@@ -81,6 +81,11 @@ class HapticWorld {
   // an object that moves (a dynamic body) is tested by every query instead of through the
   // broadphase; set_pose() on any object does this too (without allocating)
   void set_movable(int object) noexcept;
+  // true once set_movable() or set_pose() was called on it: its surfaces may have moved
+  // since the last query
+  bool movable(int object) const noexcept {
+    return object >= 0 && object < object_count() && movable_[static_cast<std::size_t>(object)];
+  }
   bool broadphase_active() const noexcept { return broadphase_ != nullptr; }
   // a disabled object is not met by cast() or closest() (e.g. a body held in the hand)
   void set_enabled(int object, bool enabled) noexcept;
@@ -108,6 +113,7 @@ class HapticWorld {
   HapticWorldDef def_;
   std::vector<Eigen::Isometry3d> X_MW_;                // per mesh: the inverse of its pose (cached)
   std::vector<char> enabled_;                          // per object
+  std::vector<char> movable_;                          // per object: set_movable() was called
   std::shared_ptr<const WorldBroadphase> broadphase_;  // static objects (null: off)
   std::vector<char> culled_;                           // per object: found through the broadphase
   // tested by every query (planes, moving objects), in index order; its capacity (every

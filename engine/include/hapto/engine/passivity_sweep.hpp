@@ -42,7 +42,4 @@ StabilityMap sweep_k_b(const PlantDef& plant, const RenderDef& render, const Con
 StabilityMap sweep_k_delay(const PlantDef& plant, const RenderDef& render, const ContactRunDef& run,
                            const MapDef& map = {});
 
-// runs job(i) for i in [0, n) on up to `threads` threads (the caller's is one of them)
-void parallel_for(int n, int threads, const std::function<void(int)>& job);
-
 }  // namespace hapto::engine::passivity

@@ -1,21 +1,20 @@
-// eval_parallel.hpp: run independent experiment jobs on a few threads.
-#pragma once
+// parallel_for.cpp: a shared job counter, one worker per thread.
+#include "hapto/device/parallel_for.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <exception>
-#include <functional>
 #include <mutex>
 #include <thread>
 #include <vector>
 
-namespace hapto::device::detail {
+namespace hapto::device {
 
-// calls job(i) for i in [0, n) on up to `threads` threads; rethrows the first exception
-inline void parallel_for(int n, int threads, const std::function<void(int)>& job) {
+void parallel_for(int n, int threads, const std::function<void(int)>& job) {
   std::atomic<int> next{0};
   std::exception_ptr error;
   std::mutex error_mutex;
-  auto worker = [&] {
+  const auto worker = [&] {
     for (int i = next++; i < n; i = next++) {
       try {
         job(i);
@@ -25,11 +24,12 @@ inline void parallel_for(int n, int threads, const std::function<void(int)>& job
       }
     }
   };
+  // the caller works too: threads - 1 more, never more threads than jobs
   std::vector<std::thread> pool;
-  for (int t = 1; t < std::max(1, threads); ++t) pool.emplace_back(worker);
+  for (int t = 1; t < std::min(threads, n); ++t) pool.emplace_back(worker);
   worker();
   for (std::thread& t : pool) t.join();
   if (error) std::rethrow_exception(error);
 }
 
-}  // namespace hapto::device::detail
+}  // namespace hapto::device
