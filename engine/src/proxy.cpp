@@ -234,13 +234,19 @@ void proxy_step(const HapticWorld& world, const ProxyDef& def, const Eigen::Vect
         s.plane_count = 0;
         break;
       }
-      if (down.t * (x_d - p).norm() <= 4.0 * tol) break;
+      // the face it was on after all (the edge test's rounding): nothing to re-seat on
+      if (down.object == last.object && down.triangle == last.triangle) break;
+      const bool close = down.t * (x_d - p).norm() <= 4.0 * tol;
       s.plane_count = 0;
       Eigen::Vector3d n = down.normal;
       if (n.dot(x_d - p) > 0.0) n = -n;
       p = down.point + tol * n;
       s.planes[0] = ConstraintPlane{n, p, down.object, down.triangle};
       s.plane_count = 1;
+      // a face beyond (nearly) in the plane, as on a dense mesh: the proxy sits on it, the
+      // way there checked by the cast; it slides on along it next tick, which saves a cast
+      // now and one every tick after (it is over the face it rests on again)
+      if (close) break;
       continue;
     }
     // stop at the surface, backed off along the normal facing the proxy

@@ -387,6 +387,30 @@ TEST(Proxy, SlidesOverSharedEdgesOfAClosedMesh) {
   EXPECT_TRUE(s.in_contact);
 }
 
+//   proxy o--->  o   slides off the end of the plate
+//   ==========       open square plate at z = 0, half size 5 cm
+//        x------>x   device 2 mm below, carried past the plate's edge at x = 5 cm
+// Properties: while the device is under the plate the proxy rests on it, in contact;
+// once past the edge nothing is below, and the proxy is with the device, out of contact
+// and with no force (it does not hover on the plate's plane beyond its end).
+TEST(Proxy, SlidesOffTheEndOfAPlateFreely) {
+  const HapticWorld w = world_with_mesh(make_plate(0.05, 0.0, 4));
+  ProxyState s;
+  approach(w, s, {0.03, 0.01, 0.01}, {0.03, 0.01, -0.002});
+  ASSERT_TRUE(s.in_contact);
+  bool held_on_top = true;
+  for (int k = 1; k <= 100; ++k) {
+    const Eigen::Vector3d x(0.03 + 0.0004 * k, 0.01, -0.002);  // 0.4 m/s at 1 kHz
+    proxy_step(w, ProxyDef{}, x, s);
+    if (x.x() < 0.0499) held_on_top = held_on_top && s.in_contact && s.position.z() >= 0.0;
+  }
+  EXPECT_TRUE(held_on_top);
+  const Eigen::Vector3d x_end(0.07, 0.01, -0.002);
+  EXPECT_FALSE(s.in_contact);
+  EXPECT_LE((s.position - x_end).norm(), 1e-9);
+  EXPECT_EQ(contact_force(w, s, x_end, Eigen::Vector3d::Zero()).force.norm(), 0.0);
+}
+
 //   device sweeping back and forth through a 1 mm plate at 1 m/s (1 mm per tick)
 // Properties: the proxy never ends a tick below the plate's top face.
 TEST(Proxy, NoPopThroughAtHandSpeed) {
