@@ -23,6 +23,12 @@ namespace {
 std::atomic<long> g_allocations{0};
 }
 
+// the sanitizers own malloc (a second definition crashes at start-up): there the counter
+// is not installed and the tests are skipped (scripts/sanitize.sh does not run them)
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+constexpr bool kCounting = false;
+#else
+constexpr bool kCounting = true;
 extern "C" {
 void* __libc_malloc(std::size_t n);
 void* __libc_calloc(std::size_t n, std::size_t size);
@@ -51,6 +57,10 @@ int posix_memalign(void** out, std::size_t alignment, std::size_t n) {
   return *out != nullptr ? 0 : 12;  // ENOMEM
 }
 }
+#endif
+
+#define REQUIRE_COUNTER() \
+  if (!kCounting) GTEST_SKIP() << "allocations are not counted under a sanitizer"
 
 namespace hapto::engine {
 namespace {
@@ -58,6 +68,7 @@ namespace {
 // the counter sees what the tests below must not do: an Eigen dynamic matrix allocates
 // through malloc, not operator new
 TEST(HapticTick, TheCounterSeesEigenAndOperatorNew) {
+  REQUIRE_COUNTER();
   const long before = g_allocations.load();
   {
     Eigen::MatrixXd m = Eigen::MatrixXd::Identity(3, 3);
@@ -73,6 +84,7 @@ TEST(HapticTick, TheCounterSeesEigenAndOperatorNew) {
 //   +--------+
 // Properties: the proxy steps allocate nothing while one to three planes are active.
 TEST(HapticTick, ProxyAllocatesNothingWithOneToThreePlanes) {
+  REQUIRE_COUNTER();
   const double h = 0.02;
   HapticWorldDef def;
   Material mat;
@@ -99,6 +111,7 @@ TEST(HapticTick, ProxyAllocatesNothingWithOneToThreePlanes) {
 }
 
 TEST(HapticTick, AllocatesNothingInContact) {
+  REQUIRE_COUNTER();
   const device::DeviceModel m = device::default_device_model();
   device::SimDevice dev(m);
   dev.open();
@@ -132,6 +145,7 @@ TEST(HapticTick, AllocatesNothingInContact) {
 }
 
 TEST(HapticTick, AllocatesNothingWithMovingBodiesAndARecorder) {
+  REQUIRE_COUNTER();
   // a dynamic box under the pressing hand, its pose changing every tick; every tick
   // recorded
   const device::DeviceModel m = device::default_device_model();
