@@ -1,11 +1,14 @@
-# peg_in_hole.yaml: assembly. A 10 mm square peg and a plate with a 10.5 mm square hole
-# (0.5 mm clearance), the plate built from four boxes around the hole; rigid bodies.
+# peg_in_hole.yaml: assembly. A 10 mm square peg standing on a plate with a 10.5 mm square
+# hole (0.5 mm clearance), the plate built from four boxes around the hole, a base 2 cm
+# below it. The scripted hand reaches over the peg, closes the gripper (grasp by virtual
+# coupling), lifts it, carries it over the hole, lowers it through and lets go
+# (examples/assembly.cpp checks the insertion).
 name: peg_in_hole
 objects:
   - name: peg
     primitive: box
     half_extent_m: [0.005, 0.005, 0.02]
-    pose: { position_m: [0.03, 0.0, 0.03] }
+    pose: { position_m: [0.02, 0.0, 0.023] }
     haptic: { stiffness_n_per_m: 2000, static_friction: 0.2 }
     display: { colour: [0.9, 0.7, 0.2] }
     body: { dynamic: true, mass_kg: 0.03, shape: box }
@@ -34,10 +37,35 @@ objects:
     pose: { position_m: [0.0, 0.020125, 0.0] }
     haptic: { stiffness_n_per_m: 3000 }
     display: { colour: [0.5, 0.55, 0.6] }
+  - name: base
+    primitive: box
+    half_extent_m: [0.04, 0.04, 0.002]
+    pose: { position_m: [0.0, 0.0, -0.022] }
+    haptic: { stiffness_n_per_m: 3000 }
+    display: { colour: [0.35, 0.37, 0.4] }
 device:
   name: sim
   workspace: { offset_m: [-0.045, 0.0, 0.03] }
 cameras:
   - { name: main, eye_m: [0.12, -0.12, 0.1], target_m: [0.0, 0.0, 0.0] }
 run:
-  duration_s: 6.0
+  duration_s: 10.5
+  hand:
+    # a firm grip: a person placing a peg holds the handle stiffly
+    stiffness_n_per_m: 1000
+    damping_n_s_per_m: 20
+    trajectory:   # device frame = world + (0.045, 0, -0.03)
+      - { t_s: 0.0, position_m: [0.045, 0.0, 0.005] }
+      - { t_s: 1.0, position_m: [0.065, 0.0, 0.030] }
+      - { t_s: 1.8, position_m: [0.065, 0.0, 0.016] }
+      - { t_s: 2.0, position_m: [0.065, 0.0, 0.016], gripper_force_n: 0.0 }
+      - { t_s: 2.3, position_m: [0.065, 0.0, 0.016], gripper_force_n: 1.5 }
+      - { t_s: 3.2, position_m: [0.065, 0.0, 0.045], gripper_force_n: 1.5 }
+      - { t_s: 4.2, position_m: [0.045, 0.0, 0.045], gripper_force_n: 1.5 }
+      - { t_s: 4.8, position_m: [0.045, 0.0, 0.045], gripper_force_n: 1.5 }
+      - { t_s: 5.6, position_m: [0.045, 0.0, 0.022], gripper_force_n: 1.5 }
+      - { t_s: 6.2, position_m: [0.045, 0.0, 0.022], gripper_force_n: 1.5 }
+      - { t_s: 8.2, position_m: [0.045, 0.0, -0.006], gripper_force_n: 1.5 }
+      - { t_s: 8.6, position_m: [0.045, 0.0, -0.006], gripper_force_n: 1.5 }
+      - { t_s: 8.9, position_m: [0.045, 0.0, -0.006], gripper_force_n: -1.0 }
+      - { t_s: 9.9, position_m: [0.045, 0.0, 0.030], gripper_force_n: -1.0 }
