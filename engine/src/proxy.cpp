@@ -234,8 +234,10 @@ void proxy_step(const HapticWorld& world, const ProxyDef& def, const Eigen::Vect
         s.plane_count = 0;
         break;
       }
-      // the face it was on after all (the edge test's rounding): nothing to re-seat on
-      if (down.object == last.object && down.triangle == last.triangle) break;
+      // the mesh face it was on after all (the edge test's rounding): nothing to re-seat on
+      // (a primitive's surface curves away from every plane: it is always re-seated on)
+      const bool on_mesh = last.object < static_cast<int>(world.def().meshes.size());
+      if (on_mesh && down.object == last.object && down.triangle == last.triangle) break;
       const bool close = down.t * (x_d - p).norm() <= 4.0 * tol;
       s.plane_count = 0;
       Eigen::Vector3d n = down.normal;

@@ -70,6 +70,40 @@ TEST(Proxy, RestingForceOnPrimitivesIsKd) {
   }
 }
 
+//        o  proxy riding on the sphere
+//      /   \     primitive sphere, radius 3 cm (an exact surface: no facets)
+//     |  x  |    device 2 mm inside, sliding along a great circle at 0.1 m/s
+// Properties: contact is never lost; |F| = K d within 0.5 % every tick, along the
+// sphere's normal (the proxy re-seats on the curved surface as it slides, it does not
+// drift off along a tangent plane).
+TEST(Proxy, SlidingOnAPrimitiveSphereFollowsItsSurface) {
+  PrimitiveDef sphere;
+  sphere.kind = ShapeKind::sphere;
+  sphere.radius = 0.03;
+  const HapticWorld w = world_with_primitive(sphere);
+  const double r_in = 0.028;
+  ProxyState s;
+  approach(w, s, {0.0, 0.0, 0.04}, {0.0, 0.0, r_in});
+  int lost = 0;
+  double worst = 0.0, worst_angle = 0.0;
+  for (int k = 1; k <= 3000; ++k) {
+    const double a = 0.1 * 1e-3 * k / r_in;  // 0.1 m/s along the circle
+    const Eigen::Vector3d x = r_in * Eigen::Vector3d(std::sin(a), 0.0, std::cos(a));
+    proxy_step(w, ProxyDef{}, x, s);
+    if (!s.in_contact) {
+      ++lost;
+      continue;
+    }
+    const ContactForce f = contact_force(w, s, x, Eigen::Vector3d::Zero());
+    worst = std::max(worst, std::abs(f.force.norm() - 1000.0 * 0.002) / (1000.0 * 0.002));
+    worst_angle =
+        std::max(worst_angle, std::acos(std::min(1.0, f.force.normalized().dot(x.normalized()))));
+  }
+  EXPECT_EQ(lost, 0);
+  EXPECT_LE(worst, 0.005);
+  EXPECT_LE(worst_angle, 0.01);
+}
+
 //  a 1.3M-triangle sphere of radius 5 cm; the device 2 mm inside, sliding around it
 // Properties: contact is never lost; |F| = K (distance to the facets) within 1 %.
 TEST(Proxy, SlidingOnAMillionTriangleSphereAtRealScaleKeepsContact) {
