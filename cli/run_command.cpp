@@ -198,6 +198,8 @@ int run_run_command(const std::vector<std::string>& argv) {
   j.value("tick_us_max", 1e6 * loop.compute_time().max());
   j.value("period_us_p99", 1e6 * loop.period().quantile(0.99));
   j.value("missed_deadlines", static_cast<long long>(c.missed_deadlines));
+  j.value("device_faults", static_cast<long long>(c.device_faults));
+  j.value("non_finite", static_cast<long long>(c.non_finite));
   j.value("watchdog_events", static_cast<long long>(c.watchdog_events));
   j.value("max_force_n", trace.max_force_n());
   j.value("energy_into_hand_j", trace.energy_into_hand_j());

@@ -29,4 +29,11 @@ inline Result run(const std::string& args, const std::string& env = "") {
   return r;
 }
 
+// the number after "KEY": in a JSON text (-1e300 when the key is missing)
+inline double json_number(const std::string& json, const std::string& key) {
+  const std::size_t at = json.find("\"" + key + "\": ");
+  if (at == std::string::npos) return -1e300;
+  return std::stod(json.substr(at + key.size() + 4));
+}
+
 }  // namespace hapto_test

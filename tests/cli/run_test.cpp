@@ -36,6 +36,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
+using hapto_test::json_number;
 using hapto_test::Result;
 using hapto_test::run;
 
@@ -44,12 +45,6 @@ std::string read_file(const fs::path& p) {
   std::stringstream s;
   s << f.rdbuf();
   return s.str();
-}
-
-double json_number(const std::string& json, const std::string& key) {
-  const std::size_t at = json.find("\"" + key + "\": ");
-  if (at == std::string::npos) return -1e300;
-  return std::stod(json.substr(at + key.size() + 4));
 }
 
 TEST(MainJob, DefaultRunWritesFramesTraceAndSummary) {

@@ -7,9 +7,13 @@
 // nothing and commands zero torque (counted as device faults), the loop keeps its
 // period and stop() returns promptly; when it corrupts every 40th frame, the corrupt
 // frames are dropped by the decoder, nothing non-finite reaches the torques, and the
-// loop keeps running.
+// loop keeps running. And the user's path: `hapto run --device serial:PATH` on the
+// emulator runs the scene in real time.
+#include <filesystem>
+
 #include <gtest/gtest.h>
 
+#include "../cli/run_hapto.hpp"
 #include "emulator_process.hpp"
 #include "hapto/device/device.hpp"
 #include "hapto/engine/engine.hpp"
@@ -67,6 +71,30 @@ TEST(EngineLink, CorruptFramesAreDroppedAndNothingNonFiniteIsSent) {
   EXPECT_EQ(c.non_finite, 0u);
   EXPECT_EQ(c.kinematic_faults, 0u);
   EXPECT_TRUE(dev->last_sent().tau.allFinite());
+}
+
+//   hapto run scenes/wall.yaml --device serial:PTY  <== pty ==>  hapto-emulator
+// Expected properties: exit 0, a real-time run (the serial device forces it) at the
+// scene's 1 kHz, at most a few device faults (the emulator's watchdog before the first
+// command), nothing non-finite, the summary written.
+TEST(EngineLink, HaptoRunDrivesTheEmulatorOverTheSerialLink) {
+  Emulator emu({});
+  const std::filesystem::path out =
+      std::filesystem::temp_directory_path() / ("hapto_run_serial_" + std::to_string(getpid()));
+  const hapto_test::Result r =
+      hapto_test::run("run " HAPTO_SOURCE_DIR "/scenes/wall.yaml --device serial:" + emu.path() +
+                      " --duration 1 --no-frames --json --out " + out.string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("\"mode\": \"realtime\""), std::string::npos) << r.out;
+  EXPECT_GT(hapto_test::json_number(r.out, "ticks"), 600.0);  // of ~1000: sanitizer margin
+  EXPECT_NEAR(hapto_test::json_number(r.out, "haptic_rate_hz"), 1000.0, 50.0);
+  // the emulator's own watchdog may trip before the first command (while hapto loads the
+  // scene) or on a VM stall, and reports it in a few state frames; no more than that
+  EXPECT_LE(hapto_test::json_number(r.out, "device_faults"),
+            0.02 * hapto_test::json_number(r.out, "ticks"));
+  EXPECT_EQ(hapto_test::json_number(r.out, "non_finite"), 0.0);
+  EXPECT_TRUE(std::filesystem::exists(out / "summary.json"));
+  std::filesystem::remove_all(out);
 }
 
 }  // namespace
