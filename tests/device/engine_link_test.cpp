@@ -38,39 +38,47 @@ EngineDef realtime_def(const SceneModel& scene) {
   return def;
 }
 
-TEST(EngineLink, LinkClosedMidRunGivesZeroTorqueAndTheLoopGoesOn) {
-  Emulator emu({"--close-after-ms", "500"});
+// the floor scene in real time on the emulator (started with `flags`) for `seconds`
+struct LinkRun {
+  LoopCounters counters;
+  double stop_s = 0.0;             // how long stop() took
+  device::JointCommand last_sent;  // the last command sent
+};
+LinkRun run_on_emulator(const std::vector<std::string>& flags, double seconds) {
+  Emulator emu(flags);
   const SceneModel scene = floor_scene();
   auto dev = device::open_device("serial:" + emu.path());
   dev->open();
   Engine engine(scene, *dev, realtime_def(scene));
   engine.start();
-  sleep_until_seconds(monotonic_seconds() + 1.2);
+  sleep_until_seconds(monotonic_seconds() + seconds);
   const double t_stop = monotonic_seconds();
   engine.stop();
-  EXPECT_LT(monotonic_seconds() - t_stop, 1.0);
-  const LoopCounters& c = engine.haptic().counters();
+  LinkRun out;
+  out.stop_s = monotonic_seconds() - t_stop;
+  out.counters = engine.haptic().counters();
+  out.last_sent = dev->last_sent();
+  return out;
+}
+
+TEST(EngineLink, LinkClosedMidRunGivesZeroTorqueAndTheLoopGoesOn) {
+  const LinkRun run = run_on_emulator({"--close-after-ms", "500"}, 1.2);
+  EXPECT_LT(run.stop_s, 1.0);
+  const LoopCounters& c = run.counters;
   // ~0.7 s of ticks after the close, each a fault with zero torque
   EXPECT_GT(c.device_faults, 200u);
   EXPECT_GT(c.ticks, 600u);  // (of ~1200: margin for a sanitizer build)
   EXPECT_EQ(c.non_finite, 0u);
-  EXPECT_EQ(dev->last_sent().tau.norm(), 0.0);
+  EXPECT_EQ(run.last_sent.tau.norm(), 0.0);
 }
 
 TEST(EngineLink, CorruptFramesAreDroppedAndNothingNonFiniteIsSent) {
-  Emulator emu({"--corrupt-every", "40"});
-  const SceneModel scene = floor_scene();
-  auto dev = device::open_device("serial:" + emu.path());
-  dev->open();
-  Engine engine(scene, *dev, realtime_def(scene));
-  engine.start();
-  sleep_until_seconds(monotonic_seconds() + 1.0);
-  engine.stop();
-  const LoopCounters& c = engine.haptic().counters();
+  const LinkRun run = run_on_emulator({"--corrupt-every", "40"}, 1.0);
+  const LoopCounters& c = run.counters;
   EXPECT_GT(c.ticks, 500u);  // (of ~1000)
   EXPECT_EQ(c.non_finite, 0u);
   EXPECT_EQ(c.kinematic_faults, 0u);
-  EXPECT_TRUE(dev->last_sent().tau.allFinite());
+  EXPECT_TRUE(run.last_sent.tau.allFinite());
 }
 
 //   hapto run scenes/wall.yaml --device serial:PTY  <== pty ==>  hapto-emulator

@@ -58,6 +58,14 @@ std::unique_ptr<device::SimDevice> device_for(const SceneModel& scene, bool virt
   return dev;
 }
 
+// the scene on its simulated device for `seconds` of virtual time, recorded to path
+void record_virtual_time(const SceneModel& scene, const std::string& path, double seconds) {
+  auto dev = device_for(scene);
+  Engine engine(scene, *dev, engine_def_for(scene));
+  engine.record(path, "test.yaml", "sim");
+  engine.run_for(seconds);
+}
+
 class Push : public ::testing::TestWithParam<double> {};
 
 TEST_P(Push, MomentumGainedEqualsTheImpulseTheHandReceived) {
@@ -156,12 +164,7 @@ TEST(DualRate, GraspedBodyEnergyDoesNotGrowOverAMinute) {
 TEST(DualRate, RecordingReplaysBitForBitFromVirtualTime) {
   const std::string path = std::string(HAPTO_BINARY_DIR) + "/dual_rate_virtual.haptorec";
   const SceneModel scene = scene_of(kBall, "{ gravity_m_s2: [0, 0, 0], step_s: 0.0025 }", kPush);
-  {
-    auto dev = device_for(scene);
-    Engine engine(scene, *dev, engine_def_for(scene));
-    engine.record(path, "test.yaml", "sim");
-    engine.run_for(1.0);
-  }
+  record_virtual_time(scene, path, 1.0);
   const Recording rec = read_recording(path);
   ASSERT_EQ(rec.ticks.size(), 1000u);
   EXPECT_EQ(rec.steps.size(), 400u);
@@ -201,12 +204,7 @@ TEST(DualRate, RecordingReplaysBitForBitFromARealTimeRun) {
 TEST(DualRate, ARecordingCutShortStillReads) {
   const std::string path = std::string(HAPTO_BINARY_DIR) + "/dual_rate_cut.haptorec";
   const SceneModel scene = scene_of(kBall, "{ gravity_m_s2: [0, 0, 0] }", kPush);
-  {
-    auto dev = device_for(scene);
-    Engine engine(scene, *dev, engine_def_for(scene));
-    engine.record(path, "test.yaml", "sim");
-    engine.run_for(0.2);
-  }
+  record_virtual_time(scene, path, 0.2);
   // cut the file inside its last record, as a kill would
   std::FILE* f = std::fopen(path.c_str(), "rb");
   ASSERT_NE(f, nullptr);

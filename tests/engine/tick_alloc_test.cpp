@@ -65,6 +65,19 @@ int posix_memalign(void** out, std::size_t alignment, std::size_t n) {
 namespace hapto::engine {
 namespace {
 
+// opens the simulated device with a hand pressing 1 cm below the centre c, swaying
+// `sway` along x (sin t)
+void press_hand(device::SimDevice& dev, const Eigen::Vector3d& c, double sway) {
+  dev.open();
+  device::HandDef hand;
+  hand.active = true;
+  hand.target = [c, sway](double t, Eigen::Vector3d& p, Eigen::Vector3d& v) {
+    p = c + Eigen::Vector3d(sway * std::sin(t), 0.0, -0.01);
+    v = Eigen::Vector3d(sway * std::cos(t), 0.0, 0.0);
+  };
+  dev.set_hand(hand);
+}
+
 // the counter sees what the tests below must not do: an Eigen dynamic matrix allocates
 // through malloc, not operator new
 TEST(HapticTick, TheCounterSeesEigenAndOperatorNew) {
@@ -114,15 +127,8 @@ TEST(HapticTick, AllocatesNothingInContact) {
   REQUIRE_COUNTER();
   const device::DeviceModel m = device::default_device_model();
   device::SimDevice dev(m);
-  dev.open();
-  device::HandDef hand;
-  hand.active = true;
   const Eigen::Vector3d c = m.workspace.centre;
-  hand.target = [c](double t, Eigen::Vector3d& p, Eigen::Vector3d& v) {
-    p = c + Eigen::Vector3d(0.01 * std::sin(t), 0.0, -0.01);
-    v = Eigen::Vector3d(0.01 * std::cos(t), 0.0, 0.0);
-  };
-  dev.set_hand(hand);
+  press_hand(dev, c, 0.01);  // swaying 1 cm along x
   HapticWorldDef def;
   Material mat;
   mat.static_friction = 0.3;
@@ -150,15 +156,8 @@ TEST(HapticTick, AllocatesNothingWithMovingBodiesAndARecorder) {
   // recorded
   const device::DeviceModel m = device::default_device_model();
   device::SimDevice dev(m);
-  dev.open();
-  device::HandDef hand;
-  hand.active = true;
   const Eigen::Vector3d c = m.workspace.centre;
-  hand.target = [c](double, Eigen::Vector3d& p, Eigen::Vector3d& v) {
-    p = c + Eigen::Vector3d(0.0, 0.0, -0.01);
-    v.setZero();
-  };
-  dev.set_hand(hand);
+  press_hand(dev, c, 0.0);  // still
   HapticWorldDef def;
   PrimitiveDef box;
   box.kind = ShapeKind::box;
