@@ -32,7 +32,7 @@ void report(benchmark::State& state, const TouchResult& r) {
   state.counters["force_err_pct"] = 100.0 * r.force_rel_error_max;
 }
 
-// geodesic spheres of radius 5 cm: 1.3k, 20k, 82k, 328k, 1.3M triangles
+// geodesic spheres of radius 5 cm: 1.3k, 5k, 20k, 82k, 328k, 1.3M triangles
 void BM_PointProxyTickSphere(benchmark::State& state) {
   const TriangleMesh mesh = make_icosphere(0.05, static_cast<int>(state.range(0)));
   TouchResult r;
@@ -41,6 +41,7 @@ void BM_PointProxyTickSphere(benchmark::State& state) {
 }
 BENCHMARK(BM_PointProxyTickSphere)
     ->Arg(3)
+    ->Arg(4)
     ->Arg(5)
     ->Arg(6)
     ->Arg(7)
