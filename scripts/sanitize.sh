@@ -34,10 +34,12 @@ case "$kind" in
     # *DualRate* or *Engine*)
     filter="HapticLoop|TripleBuffer|Serial|Emulator|FrameWriter|Capture|GravityExperiment|StaticExperiment|DualRate|Engine"
     # left out: the tests that hold a 1 kHz real-time pace (the simulated device's plant runs
-    # slower than real time under TSan, so the pace breaks, not the code), a second run of
-    # the same parallel gravity experiment, and the minute of simulated time of the grasped
-    # body (the other dual-rate tests run the same threads)
-    exclude="install_consumer|ThreadKeeps|RealTimeRun|GravityExperiment\\.Fig10|GraspedBodyEnergy"
+    # slower than real time under TSan, so the pace breaks, not the code; the same for the
+    # emulator's 1 kHz stream and `hapto run` over it, whose threads the other serial and
+    # engine-link tests run), a second run of the same parallel gravity experiment, and the
+    # minute of simulated time of the grasped body (the other dual-rate tests run the same
+    # threads)
+    exclude="install_consumer|ThreadKeeps|RealTimeRun|StreamsAt1kHz|HaptoRunDrives|GravityExperiment\\.Fig10|GraspedBodyEnergy"
     # races inside Mesa's llvmpipe (not instrumented) are not ours (scripts/tsan.supp)
     export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$PWD/scripts/tsan.supp"
     ;;
