@@ -63,13 +63,14 @@ cd "$dir"
 if [ -n "$filter" ]; then
   ctest --output-on-failure -j"$jobs" -R "$filter" -E "$exclude"
 else
-  # the allocation-counting tests (tick_alloc_tests is built but not run) replace or count
-  # operator new, which ASan owns; the minutes-long experiment and million-triangle runs,
+  # the allocation-counting tests (tick_alloc_tests is built but not run) replace malloc,
+  # which ASan owns; the minutes-long experiment and million-triangle runs,
   # the assimp test-model run (its children limit their address space, which ASan's shadow
   # memory does not fit), and the tests that hold a 1 kHz real-time pace (ASan's slowdown
-  # breaks the pace, not the code) stay in the normal pass, and so do the minute of
+  # breaks the pace, not the code: the simulated plant's, the emulator's stream and
+  # `hapto run` over it) stay in the normal pass, and so do the minute of
   # simulated time of the grasped body and the delta-axes passivity sweep (3 and 2 minutes
   # here; shorter dual-rate and passivity tests run the same code)
   ctest --output-on-failure -j"$jobs" \
-        -E "install_consumer|HapticTick|AllocateNothing|Experiment|GravityCompensation|EnergyBalance|MainJob|Robustness|AssimpTestModels|Million|RealTime|ThreadKeeps|StalledPhysics|GraspedBodyEnergy|PassivityDevice\\.DeltaAxes|SerialLink|Cli\\.Capture|Cli\\.Eval"
+        -E "install_consumer|HapticTick|AllocateNothing|Experiment|GravityCompensation|EnergyBalance|MainJob|Robustness|AssimpTestModels|Million|RealTime|ThreadKeeps|StalledPhysics|GraspedBodyEnergy|PassivityDevice\\.DeltaAxes|SerialLink|HaptoRunDrives|Cli\\.Capture|Cli\\.Eval"
 fi
