@@ -219,6 +219,60 @@ void check_off_face_lines(const std::string& path) {
   }
 }
 
+// COLLADA's index lists (<p>, <vcount>) are lists of unsigned integers (the schema's
+// ListOfUInts). assimp 5.2's reader, given another character inside one (fuzz_mesh_import
+// found "0`1"), misreads the list and asks for 3 GB. So the lists are checked here first:
+// digits and white space only, the first other character named at its line and column.
+void check_collada_index_lists(const std::string& path) {
+  const std::string s = detail::read_whole_file(path);
+  int line = 1;
+  std::size_t line_start = 0;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    if (s[i] == '\n') {
+      ++line;
+      line_start = i + 1;
+      continue;
+    }
+    if (s[i] != '<') continue;
+    // the start tag <p ...> or <vcount ...> (not <param>, <polylist>, ...)
+    std::string tag;
+    if (s.compare(i + 1, 1, "p") == 0 && i + 2 < s.size() &&
+        (s[i + 2] == '>' || std::isspace(static_cast<unsigned char>(s[i + 2])))) {
+      tag = "p";
+    } else if (s.compare(i + 1, 6, "vcount") == 0 && i + 7 < s.size() &&
+               (s[i + 7] == '>' || std::isspace(static_cast<unsigned char>(s[i + 7])))) {
+      tag = "vcount";
+    } else {
+      continue;
+    }
+    std::size_t k = s.find('>', i);
+    if (k == std::string::npos) return;    // assimp's XML parser refuses the file
+    for (std::size_t j = i; j < k; ++j) {  // the start tag's own lines
+      if (s[j] == '\n') {
+        ++line;
+        line_start = j + 1;
+      }
+    }
+    if (s[k - 1] == '/') {  // an empty element
+      i = k;
+      continue;
+    }
+    for (++k; k < s.size() && s[k] != '<'; ++k) {
+      const unsigned char c = static_cast<unsigned char>(s[k]);
+      if (c == '\n') {
+        ++line;
+        line_start = k + 1;
+        continue;
+      }
+      if (std::isdigit(c) || c == ' ' || c == '\t' || c == '\r') continue;
+      throw InputError(path, line, static_cast<int>(k - line_start) + 1, tag,
+                       "a COLLADA <" + tag + "> index list holds '" + std::string(1, s[k]) +
+                           "': only unsigned integers separated by white space are allowed");
+    }
+    i = k - 1;
+  }
+}
+
 struct Gathered {
   TriangleMesh mesh;
   std::size_t non_triangles = 0;
@@ -273,6 +327,8 @@ Gathered read_with_assimp(const std::string& path, std::uintmax_t size) {
   const bool off = ext == ".off" || head3 == "off";
   if (off || head.find("OFF") != std::string::npos) check_off_header(path, size);
   if (off) check_off_face_lines(path);
+  if (ext == ".dae" || file_start(path, 512).find("<COLLADA") != std::string::npos)
+    check_collada_index_lists(path);
   Assimp::Importer importer;
   const aiScene* scene = importer.ReadFile(path, aiProcess_Triangulate | aiProcess_SortByPType);
   if (scene == nullptr || scene->mRootNode == nullptr) {

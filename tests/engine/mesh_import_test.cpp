@@ -548,6 +548,38 @@ TEST(MeshImport, OffFilesThatCrashAssimpAreRefusedWithTheReason) {
   EXPECT_EQ(refusal(fine), "");
 }
 
+// found by fuzz_mesh_import: one stray character in a COLLADA index list ("0`1") made
+// assimp 5.2's reader ask for 3 GB; index lists are now checked before assimp reads them
+TEST(MeshImport, ColladaIndexListsHoldOnlyIntegers) {
+  const auto dae = [](const std::string& p) {
+    return "<?xml version=\"1.0\"?>\n"
+           "<COLLADA xmlns=\"http://www.collada.org/2005/11/COLLADASchema\" version=\"1.4.1\">\n"
+           "<library_geometries><geometry id=\"t\"><mesh>\n"
+           "<source id=\"t-pos\"><float_array id=\"t-a\" count=\"12\">0 0 0 1 0 0 0 1 0 0 0 1"
+           "</float_array><technique_common><accessor source=\"#t-a\" count=\"4\" stride=\"3\">"
+           "<param name=\"X\" type=\"float\"/><param name=\"Y\" type=\"float\"/>"
+           "<param name=\"Z\" type=\"float\"/></accessor></technique_common></source>\n"
+           "<vertices id=\"t-v\"><input semantic=\"POSITION\" source=\"#t-pos\"/></vertices>\n"
+           "<triangles count=\"4\"><input semantic=\"VERTEX\" source=\"#t-v\" offset=\"0\"/>\n"
+           "<p>" +
+           p +
+           "</p></triangles>\n"
+           "</mesh></geometry></library_geometries>\n"
+           "<library_visual_scenes><visual_scene id=\"s\"><node id=\"n\">"
+           "<instance_geometry url=\"#t\"/></node></visual_scene></library_visual_scenes>\n"
+           "<scene><instance_visual_scene url=\"#s\"/></scene></COLLADA>\n";
+  };
+  // the fuzzer's input: refused at the stray character (line 7, column 11)
+  const std::string bad = write("stray.dae", dae("0 2 1 0`1 3 0 3 2 1 2 3"));
+  const std::string what = refusal(bad);
+  EXPECT_NE(what.find(bad + ":7:11: "), std::string::npos) << what;
+  EXPECT_NE(what.find("index list holds '`'"), std::string::npos) << what;
+  // the same tetrahedron with a clean list loads, line breaks in the list included
+  const std::string good = write("clean.dae", dae("0 2 1\n0 1 3\t0 3 2\r\n1 2 3"));
+  EXPECT_EQ(refusal(good), "");
+  EXPECT_EQ(import_mesh(good).triangles.size(), 4u);
+}
+
 // found by fuzz_mesh_import under UndefinedBehaviorSanitizer: a vertex in no triangle left
 // an empty edge bucket, and sorting it formed an iterator past its end
 TEST(Cleaning, AVertexInNoTriangleLeavesAnEmptyEdgeBucket) {
