@@ -3,11 +3,14 @@
 # UndefinedBehaviorSanitizer in build-fuzz/, then run each from its seed corpus
 # (fuzz/corpus/TARGET/) for a bounded time (default 45 s each). Fails on any crash, leak,
 # timeout (5 s per input) or memory blow-up (2 GB); the input that did it is written to
-# build-fuzz/artifacts/TARGET/. HAPTO_JOBS sets the build's job count (default nproc).
+# build-fuzz/artifacts/TARGET/. HAPTO_JOBS sets the build's job count (default nproc);
+# HAPTO_FUZZ_SEED libFuzzer's seed (default 1, so a CI run is repeatable: the same corpus
+# and code take the same mutations; set another to explore further by hand).
 # Reproduce a finding: build-fuzz/bin/TARGET build-fuzz/artifacts/TARGET/crash-...
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:-45}
+seed=${HAPTO_FUZZ_SEED:-1}
 jobs=${HAPTO_JOBS:-$(nproc 2>/dev/null || echo 2)}
 targets=(fuzz_scene fuzz_mesh_import fuzz_serial)
 dir=build-fuzz
@@ -30,8 +33,8 @@ failed=()
 for t in "${targets[@]}"; do
   # new inputs go to build-fuzz/corpus/TARGET; the seeds in the repo are only read
   mkdir -p "$dir/corpus/$t" "$dir/artifacts/$t"
-  echo "fuzz.sh: $t for ${seconds} s" >&2
-  if ! "$dir/bin/$t" -max_total_time="$seconds" -timeout=5 -rss_limit_mb=2048 \
+  echo "fuzz.sh: $t for ${seconds} s, seed $seed" >&2
+  if ! "$dir/bin/$t" -seed="$seed" -max_total_time="$seconds" -timeout=5 -rss_limit_mb=2048 \
          -print_final_stats=1 -artifact_prefix="$dir/artifacts/$t/" \
          "$dir/corpus/$t" "fuzz/corpus/$t" >"$dir/$t.log" 2>&1; then
     failed+=("$t")
