@@ -35,12 +35,12 @@ std::optional<TexturedMesh> textured(const engine::SceneDef& s, const engine::Ob
   const std::string path = engine::resolve_asset(s, o.mesh, o.mesh_at);
   std::optional<TexturedMesh> t = import_textured_mesh(path, o.scale, o.up_axis);
   if (!o.display.texture.empty()) {
+    const engine::SourceLocation& at = o.display.texture_at;
     if (!t) {
-      throw InputError(o.mesh_at.file, o.mesh_at.line, o.mesh_at.column,
-                       o.name + ".display.texture",
-                       "'" + path + "' has no texture coordinates to put a texture on");
+      throw InputError(at.file, at.line, at.column, at.field,
+                       o.name + ": '" + path + "' has no texture coordinates to put a texture on");
     }
-    t->texture_file = engine::resolve_asset(s, o.display.texture, o.mesh_at);
+    t->texture_file = engine::resolve_asset(s, o.display.texture, at);
   }
   if (!t || t->texture_file.empty()) return std::nullopt;
   return t;
@@ -138,10 +138,7 @@ render::RenderModelDef render_model_for(const engine::SceneModel& scene,
       mesh.geometry = geometry_of(engine::object_mesh(s, coarse, nullptr));
     } else if (!o.display.mesh.empty()) {
       // a separate, lighter display mesh, in the haptic mesh's units and up axis
-      engine::ObjectDef shown = o;
-      shown.source = engine::ObjectDef::Source::mesh;
-      shown.mesh = o.display.mesh;
-      mesh.geometry = geometry_of(engine::object_mesh(s, shown, nullptr));
+      mesh.geometry = geometry_of(engine::display_mesh(s, o));
     } else if (auto tex = textured(s, o)) {
       // the asset's UVs and its texture (or the scene's)
       mesh.geometry = std::move(tex->geometry);

@@ -25,7 +25,8 @@ hapto_test(device_tests
 hapto_test(cli_tests
   cli/plot_test.cpp
   cli/cli_test.cpp
-  cli/run_test.cpp)
+  cli/run_test.cpp
+  cli/scene_check_test.cpp)
 add_dependencies(cli_tests hapto)
 
 # the install tree works for another CMake project: install, then configure and build a

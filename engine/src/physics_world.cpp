@@ -174,13 +174,8 @@ PhysicsWorld::PhysicsWorld(const SceneModel& scene, PhysicsDef def)
       shape_name = "static_mesh";
     } else {
       // dynamic meshes: one convex hull, or a compound of the hulls of its connected parts
-      std::string wanted = obj.body.shape;
-      if (wanted == "static_mesh" || wanted == "primitive" || wanted == "box" ||
-          wanted == "sphere") {
-        warnings_.push_back(obj.name + ": a dynamic mesh body cannot be '" + wanted +
-                            "'; using its convex hull");
-        wanted = "convex_hull";
-      }
+      // (compile_scene warns about any other shape asked for)
+      const std::string wanted = dynamic_mesh_shape(obj.body);
       auto hull_of = [&](const std::vector<std::uint32_t>& ids) {
         auto* hull = new btConvexHullShape();
         for (std::uint32_t v : ids) {
@@ -230,10 +225,6 @@ PhysicsWorld::PhysicsWorld(const SceneModel& scene, PhysicsDef def)
   }
   I.applied_linear.assign(bodies_.size(), Eigen::Vector3d::Zero());
   I.applied_angular.assign(bodies_.size(), Eigen::Vector3d::Zero());
-  if (bodies_.size() > static_cast<std::size_t>(kMaxHapticBodies)) {
-    warnings_.push_back(std::to_string(bodies_.size()) + " dynamic bodies: the first " +
-                        std::to_string(kMaxHapticBodies) + " are felt, the rest only collide");
-  }
 }
 
 PhysicsWorld::~PhysicsWorld() = default;

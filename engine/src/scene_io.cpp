@@ -22,6 +22,13 @@ Eigen::Matrix3d rotation_deg(const Eigen::Vector3d& deg) {
       .toRotationMatrix();
 }
 
+// where key (or the map itself, when key is empty or absent) was written
+SourceLocation where(const MapReader& m, const std::string& key) {
+  SourceLocation at{m.file(), 0, 0, key.empty() ? m.path() : m.path() + "." + key};
+  m.locate(key, at.line, at.column);
+  return at;
+}
+
 Eigen::Isometry3d read_pose(MapReader& o) {
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
   if (!o.has("pose")) return X;
@@ -58,8 +65,7 @@ void read_object(MapReader o, ObjectDef& obj) {
   if (o.has("mesh")) {
     obj.source = ObjectDef::Source::mesh;
     obj.mesh = o.text("mesh");
-    obj.mesh_at = {o.file(), 0, 0, o.path() + ".mesh"};
-    o.locate("mesh", obj.mesh_at.line, obj.mesh_at.column);
+    obj.mesh_at = where(o, "mesh");
     obj.scale = o.number_or("scale", 1.0, 1e-9, 1e6, "");
     obj.up_axis = o.choice_or("up_axis", "z", {"y", "z"})[0];
   } else if (o.has("generated")) {
@@ -68,6 +74,7 @@ void read_object(MapReader o, ObjectDef& obj) {
     obj.generated.shape = g.choice_or("shape", "organ", {"organ", "icosphere"});
     obj.generated.radius_m = g.number_or("radius_m", 0.04, 1e-4, 10.0, "m");
     obj.generated.subdivisions = g.has("subdivisions") ? g.integer("subdivisions", 0, 9) : 5;
+    obj.generated_at = where(g, g.has("subdivisions") ? "subdivisions" : "");
     if (g.has("squash")) obj.generated.squash = g.vec3("squash", 0.05, 20.0, "");
     obj.generated.bumps = g.number_or("bumps", 0.08, 0.0, 0.5, "");
     obj.generated.seed = g.has("seed") ? g.integer("seed", 0, 1 << 30) : 1;
@@ -92,6 +99,12 @@ void read_object(MapReader o, ObjectDef& obj) {
     if (d.has("colour")) obj.display.colour = d.vec3("colour", 0.0, 1.0, "");
     obj.display.mesh = d.text_or("mesh", "");
     obj.display.texture = d.text_or("texture", "");
+    obj.display.mesh_at = where(d, "mesh");
+    obj.display.texture_at = where(d, "texture");
+    if (!obj.display.texture.empty() && obj.source != ObjectDef::Source::mesh) {
+      d.fail("texture", "a display texture needs a mesh file with UVs (" + obj.name +
+                            " is generated or a primitive)");
+    }
     obj.display.decimate_to = d.has("decimate_to") ? d.integer("decimate_to", 0, 100000000) : 0;
     d.finish();
   }
@@ -103,8 +116,14 @@ void read_object(MapReader o, ObjectDef& obj) {
     obj.body.shape = b.choice_or(
         "shape", obj.source == ObjectDef::Source::primitive ? "primitive" : "convex_hull",
         {"primitive", "static_mesh", "convex_hull", "compound", "box", "sphere"});
+    obj.body.at = where(b, "");
+    obj.body.shape_at = where(b, "shape");
     if (obj.body.dynamic && obj.body.mass_kg <= 0.0 && obj.body.density_kg_m3 <= 0.0) {
       b.fail("", "a dynamic body needs mass_kg or density_kg_m3");
+    }
+    if (obj.body.dynamic && obj.source == ObjectDef::Source::primitive &&
+        obj.primitive.kind == ShapeKind::plane) {
+      b.fail("", "a plane cannot be a dynamic body (it has no volume): leave out body");
     }
     b.finish();
   }
@@ -172,6 +191,11 @@ SceneDef parse_scene_text(const std::string& text, const std::string& file_name)
     if (c.has("up")) cam.up = c.vec3("up", -1.0, 1.0, "");
     cam.fov_deg = c.number_or("fov_deg", 45.0, 1.0, 170.0, "deg");
     if ((cam.eye - cam.target).norm() < 1e-9) c.fail("target_m", "equals eye_m");
+    // the renderer needs an up that gives the view a roll
+    if (cam.up.norm() < 1e-3) c.fail("up", "must not be zero");
+    if ((cam.target - cam.eye).normalized().cross(cam.up.normalized()).norm() < 1e-6) {
+      c.fail("up", "is parallel to the view direction (eye_m to target_m)");
+    }
     c.finish();
     s.cameras.push_back(cam);
   }
@@ -203,6 +227,7 @@ SceneDef parse_scene_text(const std::string& text, const std::string& file_name)
   if (root.has("run")) {
     MapReader r = root.child("run");
     s.run.duration_s = r.number_or("duration_s", 5.0, 0.0, 86400.0, "s");
+    if (!(s.run.duration_s > 0.0)) r.fail("duration_s", "must be more than 0 s");
     s.run.haptic_rate_hz = r.number_or("haptic_rate_hz", 1000.0, 500.0, 4000.0, "Hz");
     s.run.frame_rate_hz = r.number_or("frame_rate_hz", 30.0, 1.0, 240.0, "Hz");
     if (r.has("hand")) {
@@ -216,6 +241,7 @@ SceneDef parse_scene_text(const std::string& text, const std::string& file_name)
         if (p.t_s <= last_t) w.fail("t_s", "waypoint times must increase");
         last_t = p.t_s;
         p.position_m = w.vec3("position_m", -kLen, kLen, "m");
+        if (s.run.hand.empty()) s.run.start_at = where(w, "position_m");
         p.gripper_force_n = w.number_or("gripper_force_n", 0.0, -20.0, 20.0, "N");
         w.finish();
         s.run.hand.push_back(p);

@@ -5,7 +5,11 @@
 #include <filesystem>
 #include <random>
 
+#include "hapto/device/kinematics.hpp"
+#include "hapto/device/model_io.hpp"
 #include "hapto/device/yaml_reader.hpp"
+#include "hapto/engine/body_exchange.hpp"
+#include "hapto/engine/mass_properties.hpp"
 
 namespace hapto::engine {
 
@@ -15,7 +19,87 @@ InputError located(const SourceLocation& at, const std::string& what) {
   return InputError(at.file, at.line, at.column, at.field, what);
 }
 
+// a warning reads like an error: FILE:LINE:COLUMN: FIELD: what
+void warn(SceneModel& model, const SourceLocation& at, const std::string& what) {
+  model.warnings.push_back(located(at, what).what());
+}
+
+// total + n triangles, or InputError at `at` when that leaves the scene's budget
+std::size_t charge_triangles(std::size_t total, std::size_t n, const ObjectDef& obj,
+                             const SourceLocation& at) {
+  if (n > kMaxSceneTriangles - total) {
+    throw located(at, obj.name + ": " + std::to_string(n) + " triangles bring the scene to " +
+                          std::to_string(total + n) + ", beyond its budget of " +
+                          std::to_string(kMaxSceneTriangles) + " triangles");
+  }
+  return total + n;
+}
+
+// the generated meshes' triangles, counted from their definitions before anything is built
+std::size_t scene_generated_triangles(const SceneDef& def) {
+  std::size_t total = 0;
+  for (const ObjectDef& obj : def.objects) {
+    if (obj.source != ObjectDef::Source::generated) continue;
+    total = charge_triangles(total, generated_triangles(obj.generated), obj, obj.generated_at);
+  }
+  return total;
+}
+
+// the simulated device starts where the scripted hand's first waypoint is: it must reach it
+void check_hand_start(const SceneDef& def) {
+  const std::string& name = def.device;
+  if (def.run.hand.empty() || (name != "sim" && name.rfind("sim:", 0) != 0)) return;
+  const Eigen::Vector3d& p = def.run.hand.front().position_m;
+  if (p.isZero()) return;  // the simulated device reads zero as its workspace centre
+  const device::DeviceModel model =
+      name == "sim" ? device::default_device_model() : device::load_device_model(name.substr(4));
+  const device::IkResult ik = device::inverse_kinematics(model.geometry, p, &model.limits);
+  if (ik.status != device::KinStatus::ok) {
+    throw located(def.run.start_at, std::string("the device cannot reach the hand's start (") +
+                                        device::to_string(ik.status) + ")");
+  }
+}
+
+// a dynamic mesh body needs a volume for its mass and inertia
+void check_body_mesh(const ObjectDef& obj, const TriangleMesh& mesh) {
+  if (!obj.body.dynamic) return;
+  try {
+    mesh_mass_properties(mesh, obj.body.mass_kg, obj.body.density_kg_m3);
+  } catch (const std::invalid_argument&) {
+    throw located(obj.body.at, obj.name +
+                                   ": the mesh encloses no volume, so it cannot be a dynamic body "
+                                   "(a body needs a closed solid)");
+  }
+}
+
+// the warnings about bodies: a shape a mesh body cannot have, bodies beyond those felt
+void warn_bodies(SceneModel& model) {
+  const SceneDef& def = model.def;
+  if (!def.physics.enabled) return;  // no physics thread: the bodies stand still
+  int bodies = 0;
+  SourceLocation first_unfelt;
+  for (const ObjectDef& obj : def.objects) {
+    if (!obj.body.dynamic) continue;
+    if (bodies++ == kMaxHapticBodies) first_unfelt = obj.body.at;
+    if (obj.source != ObjectDef::Source::primitive &&
+        dynamic_mesh_shape(obj.body) != obj.body.shape) {
+      warn(model, obj.body.shape_at,
+           obj.name + ": a dynamic mesh body cannot be '" + obj.body.shape +
+               "'; using its convex hull");
+    }
+  }
+  if (bodies > kMaxHapticBodies) {
+    warn(model, first_unfelt,
+         std::to_string(bodies) + " dynamic bodies: the first " + std::to_string(kMaxHapticBodies) +
+             " are felt, the rest only collide");
+  }
+}
+
 }  // namespace
+
+std::string dynamic_mesh_shape(const BodyDef& body) {
+  return body.shape == "compound" ? "compound" : "convex_hull";
+}
 
 std::string resolve_asset(const SceneDef& scene, const std::string& path,
                           const SourceLocation& at) {
@@ -67,6 +151,7 @@ TriangleMesh object_mesh(const SceneDef& scene, const ObjectDef& obj, MeshCleanR
   const std::string path = resolve_asset(scene, obj.mesh, obj.mesh_at);
   MeshImportDef imp;
   imp.scale = obj.scale;
+  imp.asset_root = scene.asset_root;  // what the mesh references stays under it too
   TriangleMesh m;
   try {
     m = import_mesh(path, imp, report);
@@ -80,33 +165,63 @@ TriangleMesh object_mesh(const SceneDef& scene, const ObjectDef& obj, MeshCleanR
   return m;
 }
 
+TriangleMesh display_mesh(const SceneDef& scene, const ObjectDef& obj) {
+  ObjectDef shown = obj;
+  shown.source = ObjectDef::Source::mesh;
+  shown.mesh = obj.display.mesh;
+  shown.mesh_at = obj.display.mesh_at;
+  return object_mesh(scene, shown, nullptr);
+}
+
+namespace {
+
+// a display texture must be there now, not at the first frame
+void check_texture(const SceneDef& def, const ObjectDef& obj) {
+  if (obj.display.texture.empty()) return;
+  const std::string t = resolve_asset(def, obj.display.texture, obj.display.texture_at);
+  if (!std::filesystem::is_regular_file(t)) {
+    throw located(obj.display.texture_at,
+                  obj.name + ": display texture '" + t + "' does not exist");
+  }
+}
+
+// a file or generated object's mesh, its display mesh loaded to check it, both charged to
+// the scene's triangles; its cleaning report, open-edge warning and body checked
+TriangleMesh load_object_mesh(SceneModel& model, const ObjectDef& obj, SceneObjectInfo& info,
+                              std::size_t& triangles) {
+  const bool file = obj.source == ObjectDef::Source::mesh;
+  TriangleMesh mesh = object_mesh(model.def, obj, &info.clean);
+  info.triangles = mesh.triangles.size();
+  if (file) triangles = charge_triangles(triangles, info.triangles, obj, obj.mesh_at);
+  // a separate display mesh is loaded by the first frame: it must load now
+  if (!obj.display.mesh.empty()) {
+    triangles = charge_triangles(triangles, display_mesh(model.def, obj).triangles.size(), obj,
+                                 obj.display.mesh_at);
+  }
+  check_body_mesh(obj, mesh);
+  if (info.clean.open_edges > 0) {
+    warn(model, file ? obj.mesh_at : obj.generated_at,
+         obj.name + ": " + std::to_string(info.clean.open_edges) +
+             " open edges: an open shell, felt from both sides");
+  }
+  return mesh;
+}
+
+}  // namespace
+
 SceneModel compile_scene(const SceneDef& def) {
   SceneModel model;
   model.def = def;
+  check_hand_start(def);
+  std::size_t triangles = scene_generated_triangles(def);  // then each file's, as it is imported
   HapticWorldDef wd;
   // meshes first (world indices), then primitives
   for (const ObjectDef& obj : def.objects) {
     SceneObjectInfo info;
     info.name = obj.name;
-    // a display texture must be there now, not at the first frame
-    if (!obj.display.texture.empty()) {
-      const std::string t = resolve_asset(def, obj.display.texture, obj.mesh_at);
-      if (!std::filesystem::is_regular_file(t)) {
-        throw located(obj.mesh_at, obj.name + ": display texture '" + t + "' does not exist");
-      }
-      if (obj.source != ObjectDef::Source::mesh) {
-        throw located(obj.mesh_at, obj.name + ": a display texture needs a mesh file with UVs");
-      }
-    }
+    check_texture(def, obj);
     if (obj.source != ObjectDef::Source::primitive) {
-      TriangleMesh mesh = object_mesh(def, obj, &info.clean);
-      info.triangles = mesh.triangles.size();
-      if (info.clean.open_edges > 0) {
-        model.warnings.push_back(obj.mesh_at.file + ":" + std::to_string(obj.mesh_at.line) + ":" +
-                                 std::to_string(obj.mesh_at.column) + ": " + obj.name + ": " +
-                                 std::to_string(info.clean.open_edges) +
-                                 " open edges: an open shell, felt from both sides");
-      }
+      TriangleMesh mesh = load_object_mesh(model, obj, info, triangles);
       if (obj.haptic) {
         auto bvh = std::make_shared<const MeshBvh>(mesh);
         info.bvh_build_ms = bvh->build_ms();
@@ -133,6 +248,7 @@ SceneModel compile_scene(const SceneDef& def) {
     if (obj.source == ObjectDef::Source::primitive && obj.haptic)
       model.objects[i].world_index = n_mesh + k++;
   }
+  warn_bodies(model);
   wd.walls = def.walls;
   model.world = std::make_shared<const HapticWorld>(std::move(wd));
   return model;

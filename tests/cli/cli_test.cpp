@@ -308,7 +308,8 @@ TEST(Cli, TexturesFromTheAssetAreDrawn) {
     hapto::cli::render_model_for(bad);
     FAIL() << "no error";
   } catch (const hapto::InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("box.display.texture"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("objects[0].display.texture: box: "), std::string::npos)
+        << e.what();
   }
 }
 

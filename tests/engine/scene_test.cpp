@@ -150,5 +150,38 @@ TEST(SceneErrors, AssetsAreCheckedWithTheirPath) {
   EXPECT_EQ(e.field(), "objects[0].mesh");
 }
 
+//   objects[0]: a missing mesh file; objects[1], objects[2]: organs at subdivisions 9
+// Expected: the generated meshes' triangles (20·4^9 each) are summed from their
+// definitions before any asset is loaded: the budget is what is refused, at objects[2].
+TEST(SceneBudget, GeneratedMeshesAreCountedBeforeAnythingIsLoaded) {
+  const InputError e = error_of(
+      "objects:\n  - name: gone\n    mesh: nowhere.obj\n"
+      "  - name: a\n    generated: { subdivisions: 9 }\n"
+      "  - name: b\n    generated: { subdivisions: 9 }\n");
+  EXPECT_EQ(e.field(), "objects[2].generated.subdivisions") << e.what();
+  EXPECT_EQ(e.line(), 7);
+  EXPECT_NE(std::string(e.what()).find("b: 5242880 triangles"), std::string::npos) << e.what();
+  EXPECT_NE(std::string(e.what()).find(std::to_string(kMaxSceneTriangles)), std::string::npos);
+}
+
+//   ten copies of an 81,920-triangle sphere file, then an organ at subdivisions 9
+// Expected: each file's triangles are counted as it is imported, on top of the generated
+// ones; the file that brings the scene past the budget is named at its `mesh` field.
+TEST(SceneBudget, MeshFilesAreCountedAsTheyAreImported) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("hapto_scene_test_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  write_stl_binary((dir / "ball.stl").string(), make_icosphere(0.05, 6));
+  std::string yaml = "objects:\n";
+  for (int k = 0; k < 10; ++k) yaml += "  - { name: f" + std::to_string(k) + ", mesh: ball.stl }\n";
+  yaml += "  - { name: organ, generated: { subdivisions: 9 } }\n";
+  const std::size_t room = kMaxSceneTriangles - 20 * (std::size_t{1} << 18);
+  const std::size_t first_over = room / 81920;  // the file that no longer fits
+  ASSERT_LT(first_over, 10u);
+  const InputError e = error_of(yaml);
+  EXPECT_EQ(e.field(), "objects[" + std::to_string(first_over) + "].mesh") << e.what();
+  EXPECT_NE(std::string(e.what()).find("budget"), std::string::npos) << e.what();
+}
+
 }  // namespace
 }  // namespace hapto::engine

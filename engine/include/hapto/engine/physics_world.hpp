@@ -55,7 +55,6 @@ class PhysicsWorld {
   const std::vector<PhysicsBodyInfo>& bodies() const noexcept { return bodies_; }
   // the links the haptic loop needs (the first kMaxHapticBodies felt bodies)
   std::vector<HapticBodyLink> haptic_links() const;
-  const std::vector<std::string>& warnings() const noexcept { return warnings_; }
 
   BodyPose pose(int body) const noexcept;
   double time() const noexcept { return t_; }
@@ -71,7 +70,6 @@ class PhysicsWorld {
   std::unique_ptr<Impl> impl_;
   PhysicsDef def_;
   std::vector<PhysicsBodyInfo> bodies_;
-  std::vector<std::string> warnings_;
   double t_ = 0.0;
   std::uint64_t steps_ = 0;
 };

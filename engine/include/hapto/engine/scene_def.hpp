@@ -4,6 +4,7 @@
 // compile_scene() (scene_model.hpp) then loads the assets and builds the immutable model.
 #pragma once
 
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -28,6 +29,7 @@ struct DisplayDef {
   std::string mesh;                       // a lighter display mesh (optional)
   int decimate_to = 0;                    // triangles for the display copy (0: as is)
   std::string texture;                    // a PNG over the mesh's UVs (default: the asset's)
+  SourceLocation mesh_at, texture_at;     // where `mesh` and `texture` were written
 };
 
 struct BodyDef {
@@ -35,7 +37,12 @@ struct BodyDef {
   double mass_kg = 0.0;  // or from the density
   double density_kg_m3 = 0.0;
   std::string shape = "static_mesh";  // static_mesh, convex_hull, compound, box, sphere
+  SourceLocation at, shape_at;        // where the `body` map and its `shape` were written
 };
+
+// the collision shape of a dynamic mesh body: `compound`, or its convex hull for any
+// other shape asked for (a moving triangle soup or primitive fit is not offered)
+std::string dynamic_mesh_shape(const BodyDef& body);
 
 // a procedural mesh, so scenes need no large asset files
 struct GeneratedMeshDef {
@@ -47,6 +54,15 @@ struct GeneratedMeshDef {
   int seed = 1;
 };
 
+// the triangles a generated mesh will have, from its definition alone: 20 * 4^subdivisions
+constexpr std::size_t generated_triangles(const GeneratedMeshDef& def) {
+  return std::size_t{20} << (2 * def.subdivisions);
+}
+
+// the most triangles a scene may hold, its generated and its mesh files' together
+// (docs/scenes.md: about 200 bytes each in `hapto run`, so about 1.2 GB at the budget)
+inline constexpr std::size_t kMaxSceneTriangles = 6'000'000;
+
 struct ObjectDef {
   std::string name;
   enum class Source { mesh, generated, primitive } source = Source::primitive;
@@ -55,7 +71,8 @@ struct ObjectDef {
   double scale = 1.0;      // file units -> m
   char up_axis = 'z';      // 'y': rotate y-up files into z-up
   GeneratedMeshDef generated;
-  PrimitiveDef primitive;  // kind and sizes; its pose is X_WO below
+  SourceLocation generated_at;  // generated.subdivisions (or the map, when left out)
+  PrimitiveDef primitive;       // kind and sizes; its pose is X_WO below
   Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
   Material material;
   bool haptic = true;  // felt by the hand
@@ -91,6 +108,7 @@ struct RunDef {
   double hand_stiffness_n_per_m = 300.0;
   double hand_damping_n_s_per_m = 8.0;
   double gripper_start_rad = 0.5;  // the scripted hand's gripper starts open
+  SourceLocation start_at;         // where the first waypoint's position_m was written
 };
 
 // the physics thread's settings

@@ -1,8 +1,10 @@
 // scene_model.hpp: a scene compiled into the immutable model the threads share.
 //
 // compile_scene() loads every asset (refusing a missing or unreadable file, one assimp
-// cannot import, a path that leaves the asset root, an empty mesh), cleans the meshes,
-// builds their BVHs and the haptic world; nothing half-loaded ever comes back.
+// cannot import, a path that leaves the asset root, an empty mesh, a scene beyond
+// kMaxSceneTriangles, a dynamic body without volume, a hand start the simulated device
+// cannot reach), cleans the meshes, builds their BVHs and the haptic world; nothing
+// half-loaded ever comes back. What `hapto run` would refuse, it refuses, located.
 #pragma once
 
 #include <memory>
@@ -32,6 +34,9 @@ struct SceneModel {
 
 // the mesh of an object that is a file or generated, in its own frame [m]
 TriangleMesh object_mesh(const SceneDef& scene, const ObjectDef& obj, MeshCleanReport* report);
+
+// an object's separate display mesh (display.mesh), in its mesh's units and up axis [m]
+TriangleMesh display_mesh(const SceneDef& scene, const ObjectDef& obj);
 
 // resolve an asset path under the scene's asset root; InputError when it leaves it
 std::string resolve_asset(const SceneDef& scene, const std::string& path, const SourceLocation& at);
