@@ -6,6 +6,7 @@
 
 #include "cli/args.hpp"
 #include "cli/json.hpp"
+#include "cli/scene_run.hpp"
 #include "hapto/device/yaml_reader.hpp"
 #include "hapto/engine/scene_model.hpp"
 
@@ -28,6 +29,7 @@ int scene_check(const std::vector<std::string>& argv) {
   engine::SceneModel model;
   try {
     model = engine::load_scene(path);
+    check_display(model);  // what the first frame would refuse
   } catch (const InputError& e) {
     errors.push_back(e.what());
   } catch (const std::exception& e) {

@@ -48,6 +48,12 @@ std::optional<TexturedMesh> textured(const engine::SceneDef& s, const engine::Ob
 
 }  // namespace
 
+void check_display(const engine::SceneModel& scene) {
+  for (const engine::ObjectDef& o : scene.def.objects) {
+    if (!o.display.texture.empty()) textured(scene.def, o);
+  }
+}
+
 render::Geometry decimated(render::Geometry g, std::size_t triangles) {
   if (g.triangle_count() <= triangles) return g;
   std::vector<std::uint32_t> out(g.indices.size());

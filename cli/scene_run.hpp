@@ -18,6 +18,10 @@ namespace hapto::cli {
 render::RenderModelDef render_model_for(const engine::SceneModel& scene,
                                         std::vector<int>* scene_object_of = nullptr);
 
+// what render_model_for would refuse of the display and a compiled scene cannot know: a
+// display texture on a mesh file without UVs (InputError at its display.texture)
+void check_display(const engine::SceneModel& scene);
+
 // a display copy with about `triangles` triangles (meshoptimizer); the haptic mesh is
 // untouched, so what the hand feels does not change
 render::Geometry decimated(render::Geometry g, std::size_t triangles);

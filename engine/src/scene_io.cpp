@@ -29,6 +29,18 @@ SourceLocation where(const MapReader& m, const std::string& key) {
   return at;
 }
 
+// sim, sim:MODEL.yaml or serial:PATH, as hapto::device::open_device takes them
+void check_device_name(const MapReader& d, const std::string& name) {
+  const std::string kind = name.substr(0, name.find(':'));
+  if (kind != "sim" && kind != "serial") {
+    d.fail("name", "unknown device '" + name + "' (expected sim, sim:MODEL.yaml or serial:PATH)");
+  }
+  if (name == "sim:" || (kind == "serial" && name.size() <= 7)) {
+    d.fail("name", kind == "serial" ? "serial needs a path: serial:/dev/ttyACM0"
+                                    : "sim: needs a model file: sim:MODEL.yaml");
+  }
+}
+
 Eigen::Isometry3d read_pose(MapReader& o) {
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
   if (!o.has("pose")) return X;
@@ -165,6 +177,7 @@ SceneDef parse_scene_text(const std::string& text, const std::string& file_name)
   if (root.has("device")) {
     MapReader d = root.child("device");
     s.device = d.text_or("name", "sim");
+    check_device_name(d, s.device);
     if (d.has("workspace")) {
       MapReader ws = d.child("workspace");
       s.workspace.scale = ws.number_or("scale", 1.0, 1e-3, 1e3, "");
@@ -205,6 +218,7 @@ SceneDef parse_scene_text(const std::string& text, const std::string& file_name)
     light.directional =
         l.choice_or("type", "directional", {"directional", "point"}) == "directional";
     if (l.has("direction")) light.direction = l.vec3("direction", -1.0, 1.0, "");
+    if (light.directional && light.direction.norm() < 1e-6) l.fail("direction", "must not be zero");
     if (l.has("position_m")) light.position = l.vec3("position_m", -kLen, kLen, "m");
     if (l.has("colour")) light.colour = l.vec3("colour", 0.0, 1.0, "");
     light.intensity = l.number_or("intensity", 1.0, 0.0, 100.0, "");

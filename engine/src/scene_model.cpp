@@ -45,14 +45,16 @@ std::size_t scene_generated_triangles(const SceneDef& def) {
   return total;
 }
 
-// the simulated device starts where the scripted hand's first waypoint is: it must reach it
-void check_hand_start(const SceneDef& def) {
+// a simulated device's model loads, and the device starts where the scripted hand's first
+// waypoint is: it must reach it
+void check_simulated_device(const SceneDef& def) {
   const std::string& name = def.device;
-  if (def.run.hand.empty() || (name != "sim" && name.rfind("sim:", 0) != 0)) return;
-  const Eigen::Vector3d& p = def.run.hand.front().position_m;
-  if (p.isZero()) return;  // the simulated device reads zero as its workspace centre
+  if (name != "sim" && name.rfind("sim:", 0) != 0) return;
   const device::DeviceModel model =
       name == "sim" ? device::default_device_model() : device::load_device_model(name.substr(4));
+  if (def.run.hand.empty()) return;
+  const Eigen::Vector3d& p = def.run.hand.front().position_m;
+  if (p.isZero()) return;  // the simulated device reads zero as its workspace centre
   const device::IkResult ik = device::inverse_kinematics(model.geometry, p, &model.limits);
   if (ik.status != device::KinStatus::ok) {
     throw located(def.run.start_at, std::string("the device cannot reach the hand's start (") +
@@ -212,7 +214,7 @@ TriangleMesh load_object_mesh(SceneModel& model, const ObjectDef& obj, SceneObje
 SceneModel compile_scene(const SceneDef& def) {
   SceneModel model;
   model.def = def;
-  check_hand_start(def);
+  check_simulated_device(def);
   std::size_t triangles = scene_generated_triangles(def);  // then each file's, as it is imported
   HapticWorldDef wd;
   // meshes first (world indices), then primitives

@@ -50,8 +50,7 @@ void expect_refused(const std::string& name, const std::string& yaml, const std:
   EXPECT_EQ(check.status, 3) << check.out;
   EXPECT_NE(check.out.find(where), std::string::npos) << "no '" << where << "' in\n" << check.out;
   EXPECT_NE(check.out.find(what), std::string::npos) << "no '" << what << "' in\n" << check.out;
-  const Result r =
-      run("run " + p.string() + " --no-frames --out " + (scratch() / (name + "_out")).string());
+  const Result r = run("run " + p.string() + " --out " + (scratch() / (name + "_out")).string());
   EXPECT_EQ(r.status, 3) << r.out;
   EXPECT_NE(r.out.find(where), std::string::npos) << "no '" << where << "' in\n" << r.out;
 }
@@ -117,6 +116,32 @@ TEST(SceneCheck, RefusesATextureOnAGeneratedMesh) {
                      "objects:\n  - name: a\n    generated: { shape: icosphere, subdivisions: 1 }\n"
                      "    display:\n      texture: checker.png\n",
                  "7:16: objects[0].display.texture: ", "mesh file");
+}
+
+TEST(SceneCheck, RefusesATextureOnAMeshWithoutUvs) {
+  for (const char* f : {"checker.png", "open_box.obj"}) {
+    fs::copy_file(std::string(HAPTO_SOURCE_DIR) + "/assets/meshes/" + f, scratch() / f,
+                  fs::copy_options::overwrite_existing);
+  }
+  expect_refused("texture_no_uvs",
+                 std::string(kShortRun) +
+                     "objects:\n  - name: box\n    mesh: open_box.obj\n"
+                     "    display:\n      texture: checker.png\n",
+                 "7:16: objects[0].display.texture: ", "no texture coordinates");
+}
+
+TEST(SceneCheck, RefusesADirectionalLightWithoutADirection) {
+  expect_refused(
+      "light_zero",
+      std::string(kShortRun) + "lights:\n  - type: directional\n    direction: [0, 0, 0]\n",
+      "5:16: lights[0].direction: ", "zero");
+}
+
+TEST(SceneCheck, RefusesAnUnknownDevice) {
+  expect_refused("unknown_device", std::string(kShortRun) + "device:\n  name: simm\n",
+                 "4:9: device.name: ", "unknown device");
+  expect_refused("serial_without_path", std::string(kShortRun) + "device:\n  name: 'serial:'\n",
+                 "4:9: device.name: ", "serial needs a path");
 }
 
 //   o0: organ, subdivisions 9 (5,242,880 triangles)  o1: the same again
