@@ -196,7 +196,7 @@ BENCHMARK(BM_Soak)->Iterations(1)->Unit(benchmark::kSecond);
 void BM_MainJobDefault(benchmark::State& state) {
   const std::string out = (std::filesystem::temp_directory_path() / "hapto_bench_run").string();
   for (auto _ : state) {
-    const int rc = cli::run_run_command({"--out", out});
+    const int rc = cli::run_run_command({"--out", out, "--force"});
     if (rc != 0) state.SkipWithError("hapto run failed");
   }
 }

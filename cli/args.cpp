@@ -1,9 +1,9 @@
 // args.cpp: flag parsing with located errors.
 #include "cli/args.hpp"
 
-#include <cstdio>
-
+#include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 
 #include "hapto/device/yaml_reader.hpp"
@@ -12,21 +12,54 @@ namespace hapto::cli {
 
 namespace {
 
-double parse_number(const std::string& flag, const std::string& s) {
-  std::size_t used = 0;
+std::string shown(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+
+}  // namespace
+
+double parse_number(const std::string& flag, const std::string& text, double lo, double hi) {
   double v = 0.0;
-  try {
-    v = std::stod(s, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != s.size() || s.empty() || !std::isfinite(v)) {
-    throw UsageError(flag + ": expected a finite number, got '" + s + "'");
+  const char* end = text.data() + text.size();
+  const auto [ptr, ec] = std::from_chars(text.data(), end, v);
+  if (ec != std::errc() || ptr != end || !std::isfinite(v) || v < lo || v > hi) {
+    throw UsageError(flag + ": expected a number in [" + shown(lo) + ", " + shown(hi) + "], got '" +
+                     text + "'");
   }
   return v;
 }
 
-}  // namespace
+long long parse_integer(const std::string& flag, const std::string& text, long long lo,
+                        long long hi) {
+  long long v = 0;
+  const char* end = text.data() + text.size();
+  const auto [ptr, ec] = std::from_chars(text.data(), end, v);
+  if (ec != std::errc() || ptr != end || v < lo || v > hi) {
+    throw UsageError(flag + ": expected a whole number in [" + std::to_string(lo) + ", " +
+                     std::to_string(hi) + "], got '" + text + "'");
+  }
+  return v;
+}
+
+std::vector<double> parse_numbers(const std::string& flag, const std::string& text, std::size_t n,
+                                  double lo, double hi) {
+  std::vector<std::string> parts;
+  for (std::size_t from = 0;;) {
+    const std::size_t comma = text.find(',', from);
+    parts.push_back(text.substr(from, comma == std::string::npos ? comma : comma - from));
+    if (comma == std::string::npos) break;
+    from = comma + 1;
+  }
+  if (parts.size() != n) {
+    throw UsageError(flag + ": expected " + std::to_string(n) + " comma-separated numbers, got '" +
+                     text + "'");
+  }
+  std::vector<double> v;
+  for (const std::string& part : parts) v.push_back(parse_number(flag, part, lo, hi));
+  return v;
+}
 
 Args::Args(const std::string& command, const std::vector<std::string>& argv,
            std::vector<FlagSpec> specs, int max_positional)
@@ -68,7 +101,7 @@ Args::Args(const std::string& command, const std::vector<std::string>& argv,
       value = argv[++i];
     }
     if (spec->value.empty() && inline_value) throw UsageError(name + ": takes no value");
-    values_[name] = value;
+    if (!values_.emplace(name, value).second) throw UsageError(name + ": given twice");
   }
 }
 
@@ -89,39 +122,33 @@ std::string Args::text(const std::string& flag, const std::string& fallback) con
   return it == values_.end() ? fallback : it->second;
 }
 
-double Args::number(const std::string& flag, double fallback) const {
+double Args::number(const std::string& flag, double fallback, double lo, double hi) const {
   const auto it = values_.find(flag);
-  return it == values_.end() ? fallback : parse_number(flag, it->second);
+  return it == values_.end() ? fallback : parse_number(flag, it->second, lo, hi);
 }
 
-long long Args::integer(const std::string& flag, long long fallback) const {
-  const double v = number(flag, static_cast<double>(fallback));
-  if (v != std::floor(v)) throw UsageError(flag + ": expected a whole number");
-  return static_cast<long long>(v);
+long long Args::integer(const std::string& flag, long long fallback, long long lo,
+                        long long hi) const {
+  const auto it = values_.find(flag);
+  return it == values_.end() ? fallback : parse_integer(flag, it->second, lo, hi);
 }
 
-Eigen::Vector3d Args::vec3(const std::string& flag) const {
-  const std::string s = text(flag);
-  Eigen::Vector3d v;
-  std::stringstream ss(s);
-  std::string part;
-  int k = 0;
-  while (std::getline(ss, part, ',')) {
-    if (k >= 3) break;
-    v[k++] = parse_number(flag, part);
-  }
-  if (k != 3 || std::getline(ss, part, ',')) {
-    throw UsageError(flag + ": expected three comma-separated numbers, got '" + s + "'");
-  }
-  return v;
+Eigen::Vector3d Args::vec3(const std::string& flag, double lo, double hi) const {
+  const std::vector<double> v = parse_numbers(flag, text(flag), 3, lo, hi);
+  return {v[0], v[1], v[2]};
 }
 
 void Args::frame_size(int& width, int& height) const {
   if (!has("--size")) return;
   const std::string s = text("--size");
-  if (std::sscanf(s.c_str(), "%dx%d", &width, &height) != 2 || width < 16 || height < 16 ||
-      width > 7680 || height > 4320) {
-    throw UsageError("--size: expected WxH between 16x16 and 7680x4320, got '" + s + "'");
+  const std::size_t x = s.find('x');
+  const UsageError bad("--size: expected WxH between 16x16 and 7680x4320, got '" + s + "'");
+  if (x == std::string::npos) throw bad;
+  try {
+    width = static_cast<int>(parse_integer("--size", s.substr(0, x), 16, 7680));
+    height = static_cast<int>(parse_integer("--size", s.substr(x + 1), 16, 4320));
+  } catch (const UsageError&) {
+    throw bad;
   }
 }
 

@@ -8,6 +8,7 @@
 
 #include "cli/args.hpp"
 #include "cli/json.hpp"
+#include "cli/report_files.hpp"
 #include "cli/scene_run.hpp"
 #include "hapto/render/egl_context.hpp"
 #include "hapto/render/frame_capture.hpp"
@@ -17,6 +18,20 @@
 
 namespace hapto::cli {
 
+namespace {
+
+// the index of the scene's camera NAME; UsageError naming --camera and the cameras there are
+int camera_of(const render::RenderModel& model, const std::string& name) {
+  std::string names;
+  for (std::size_t i = 0; i < model.cameras().size(); ++i) {
+    if (model.cameras()[i].name == name) return static_cast<int>(i);
+    names += (i > 0 ? ", '" : "'") + model.cameras()[i].name + "'";
+  }
+  throw UsageError("--camera: the scene has no camera '" + name + "' (it has " + names + ")");
+}
+
+}  // namespace
+
 int run_capture_command(const std::vector<std::string>& argv) {
   Args args("capture", argv,
             {{"--frames", "N", "frames to write (default 60)"},
@@ -24,6 +39,7 @@ int run_capture_command(const std::vector<std::string>& argv) {
              {"--size", "WxH", "image size (default 640x480)"},
              {"--out", "DIR", "output folder (default hapto-out/capture)"},
              {"--camera", "NAME", "one of the scene's cameras (default: the first)"},
+             kForceFlag,
              {"--json", "", "print one JSON object on stdout"}},
             1);
   if (args.help()) {
@@ -34,19 +50,19 @@ int run_capture_command(const std::vector<std::string>& argv) {
     return 0;
   }
   if (args.positional().empty()) throw UsageError("capture: which scene? (hapto capture SCENE)");
-  const long frames = args.integer("--frames", 60);
-  if (frames < 1 || frames > 100000) throw UsageError("--frames: expected 1 .. 100000");
+  const long long frames = args.integer("--frames", 60, 1, 100000);
   int width = 640, height = 480;
   args.frame_size(width, height);
-  const std::string out = args.text("--out", "hapto-out/capture");
 
   // the scene and its run
   const engine::SceneModel scene = engine::load_scene(args.positional()[0]);
-  const double fps = args.number("--fps", scene.def.run.frame_rate_hz);
-  if (!(fps > 0.0 && fps <= 1000.0)) throw UsageError("--fps: expected 0 < F <= 1000");
+  const double fps = args.number("--fps", scene.def.run.frame_rate_hz, 1.0, 1000.0);
   SceneRun run(scene);
   const render::RenderModel model(render_model_for(scene));
-  const int camera = args.has("--camera") ? model.camera_index(args.text("--camera")) : 0;
+  const int camera = args.has("--camera") ? camera_of(model, args.text("--camera")) : 0;
+  const std::string out = prepare_out_dir(args, "hapto-out/capture", {"frame_*.png", "frames.mp4"},
+                                          {args.positional()[0]})
+                              .string();
 
   // EGL, the renderer, readback through PBOs, PNG encoding on its own thread
   render::EglContext context;
@@ -55,15 +71,12 @@ int run_capture_command(const std::vector<std::string>& argv) {
   rd.height = height;
   render::Renderer renderer(context, model, rd);
   render::FrameCapture capture(context, width, height);
-  std::error_code ec;
-  std::filesystem::create_directories(out, ec);
-  if (ec) throw std::runtime_error("cannot create '" + out + "': " + ec.message());
   render::FrameWriterDef wd;
   wd.folder = out;
   render::FrameWriter writer(wd);
 
   double render_s = 0.0;
-  for (long f = 0; f < frames; ++f) {
+  for (long long f = 0; f < frames; ++f) {
     run.advance(1.0 / fps);
     const auto t0 = std::chrono::steady_clock::now();
     renderer.render(run.snapshot(camera));

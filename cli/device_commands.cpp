@@ -102,9 +102,11 @@ void print_device_report(const DeviceModel& model, const device::DeviceReport& r
 namespace {
 
 int device_report(const std::vector<std::string>& argv) {
-  Args args(
-      "device report", argv,
-      {kModelFlag, {"--out", "DIR", "write plots (PNG) and the trajectory (CSV) here"}, kJsonFlag});
+  Args args("device report", argv,
+            {kModelFlag,
+             {"--out", "DIR", "write plots (PNG) and the trajectory (CSV) here"},
+             kForceFlag,
+             kJsonFlag});
   if (args.help()) {
     std::cout << args.usage(
         "Workspace, kinematic consistency, gravity-model error against the reference model\n"
@@ -113,7 +115,11 @@ int device_report(const std::vector<std::string>& argv) {
   }
   const DeviceModel model = model_from(args);
   const device::DeviceReport rep = device::make_device_report(model);
-  const std::string out = args.text("--out");
+  std::vector<std::string> inputs;
+  if (args.has("--model")) inputs.push_back(args.text("--model"));
+  const std::string out =
+      args.has("--out") ? prepare_out_dir(args, "", {"trajectory.csv", "fig*.png"}, inputs).string()
+                        : "";
   if (!out.empty()) write_device_report_files(out, model, rep);
   if (args.has("--json")) {
     Json j;
@@ -138,9 +144,10 @@ int device_fk(const std::vector<std::string>& argv) {
   }
   if (!args.has("--alpha")) throw UsageError("device fk: --alpha A1,A2,A3 is required");
   const DeviceModel model = model_from(args);
-  const Eigen::Vector3d alpha = args.vec3("--alpha");
+  // finite and bounded; beyond the joint limits fk reports out_of_limits
+  const Eigen::Vector3d alpha = args.vec3("--alpha", -1e3, 1e3);
   const Eigen::Vector3d theta =
-      args.has("--wrist") ? args.vec3("--wrist") : Eigen::Vector3d::Zero();
+      args.has("--wrist") ? args.vec3("--wrist", -1e3, 1e3) : Eigen::Vector3d::Zero();
   const device::FkResult fk = device::forward_kinematics(model.geometry, alpha);
   const bool ok = fk.status == device::KinStatus::ok;
   const Eigen::Matrix3d J =
@@ -175,8 +182,8 @@ int device_ik(const std::vector<std::string>& argv) {
   }
   if (!args.has("--position")) throw UsageError("device ik: --position X,Y,Z is required");
   const DeviceModel model = model_from(args);
-  const device::IkResult ik =
-      device::inverse_kinematics(model.geometry, args.vec3("--position"), &model.limits);
+  const device::IkResult ik = device::inverse_kinematics(
+      model.geometry, args.vec3("--position", -10.0, 10.0), &model.limits);
   const bool ok = ik.status == device::KinStatus::ok;
   if (args.has("--json")) {
     Json j;

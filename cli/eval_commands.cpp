@@ -151,8 +151,12 @@ void tracking_json(Json& j, const TrackingResult& r) {
 }
 
 DeviceFactory factory_for(const std::string& name) {
-  // check the name once, now, so that a bad one fails before any run
-  open_device(name).reset();
+  // check the name and the fixture once, now, so that a bad one fails before any run
+  if (!builtin_force_sensor(*open_device(name))) {
+    throw UsageError("--device: '" + name +
+                     "' has no force sensor: the experiments need the Fig. 9 fixture (built "
+                     "into the simulated device)");
+  }
   return [name] { return open_device(name); };
 }
 
@@ -228,6 +232,7 @@ int run_eval_command(const std::vector<std::string>& argv) {
             {{"--device", "NAME", "sim (default), sim:MODEL.yaml or serial:PATH"},
              {"--out", "DIR", "write CSV, PNG plots and summary.json here"},
              {"--quick", "", "shorter phases and faster ramps (a smoke run)"},
+             kForceFlag,
              {"--json", "", "print one JSON object on stdout"}});
   if (args.help()) {
     std::cout << args.usage(
@@ -237,8 +242,11 @@ int run_eval_command(const std::vector<std::string>& argv) {
         "  tracking  a 5 N triangular wave per axis");
     return 0;
   }
+  const std::string out =
+      args.has("--out") ? prepare_out_dir(args, "", {"*.csv", "fig*.png", "summary.json"}).string()
+                        : "";
   const EvalOutcome o =
-      run_experiment(which, args.text("--device", "sim"), args.text("--out"), args.has("--quick"));
+      run_experiment(which, args.text("--device", "sim"), out, args.has("--quick"));
   std::cout << (args.has("--json") ? o.json : o.text) << "\n";
   return 0;
 }

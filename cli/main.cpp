@@ -1,5 +1,11 @@
 // main.cpp: the hapto command-line program.
+//
+// Exit status: 0 ok, 1 the figure is not available (or a replay differs), 2 bad command
+// line, 3 bad input file or device, 4 the system failed (an output the disk refused, a
+// closed stdout, no EGL display, an unexpected error).
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -37,10 +43,7 @@ const char* kUsage =
     "\n"
     "Every command takes --help; commands that report figures take --json.\n";
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  const std::vector<std::string> words(argv + 1, argv + argc);
+int run_command(const std::vector<std::string>& words) {
   try {
     if (!words.empty() && (words[0] == "--help" || words[0] == "-h" || words[0] == "help")) {
       std::cout << kUsage;
@@ -69,4 +72,20 @@ int main(int argc, char** argv) {
     std::cerr << "hapto: error: " << e.what() << "\n";
     return 4;
   }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const int status = run_command(std::vector<std::string>(argv + 1, argv + argc));
+  // what a command printed must reach stdout: a full disk or a closed pipe is an error
+  std::cout.flush();
+  errno = 0;
+  // (not closed: the iostreams flush it once more at exit)
+  const bool written = std::fflush(stdout) == 0 && std::ferror(stdout) == 0 && std::cout.good();
+  const int err = errno;  // of this flush; an earlier failed write leaves none
+  if (written) return status;
+  std::fprintf(stderr, "hapto: cannot write to stdout%s%s: what was printed is lost\n",
+               err != 0 ? ": " : "", err != 0 ? std::strerror(err) : "");
+  return status == 0 || status == 1 ? 4 : status;
 }

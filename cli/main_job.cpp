@@ -17,6 +17,7 @@ int run_main_job(const std::vector<std::string>& argv) {
   Args args("(main job)", argv,
             {{"--out", "DIR", "output folder (default hapto-out)"},
              {"--quick", "", "shorter experiments (a smoke run)"},
+             kForceFlag,
              {"--json", "", "print one JSON object on stdout"}});
   if (args.help()) {
     std::cout << args.usage(
@@ -24,7 +25,10 @@ int run_main_job(const std::vector<std::string>& argv) {
         "tracking experiments of section V on the simulated device.");
     return 0;
   }
-  const std::string out = args.text("--out", "hapto-out");
+  const std::string out = prepare_out_dir(args, "hapto-out",
+                                          {"device-report", "eval-gravity", "eval-static",
+                                           "eval-tracking", "summary.json"})
+                              .string();
   const bool quick = args.has("--quick");
   const bool json = args.has("--json");
 

@@ -67,6 +67,7 @@ std::vector<FlagSpec> flag_specs() {
       {"--max-delay", "D", "sweep: delay rows 0 .. D (default 5)"},
       {"--threads", "N", "worker threads (default 2)"},
       {"--out", "DIR", "write summary.json, PNG plots (and CSV for sweep) here"},
+      kForceFlag,
       {"--json", "", "print one JSON object on stdout"}};
 }
 
@@ -77,39 +78,16 @@ const char* kSummary =
     "Gil and Abbott-Okamura bounds and the exact discrete-time boundary (docs/passivity.md).\n"
     "`hapto passivity sweep` writes the K-B and K-delay stability maps.";
 
-double positive(const Args& a, const std::string& flag, double fallback) {
-  const double v = a.number(flag, fallback);
-  if (!(v > 0.0)) throw UsageError(flag + ": must be positive");
-  return v;
-}
-
-double non_negative(const Args& a, const std::string& flag, double fallback) {
-  const double v = a.number(flag, fallback);
-  if (!(v >= 0.0)) throw UsageError(flag + ": must be >= 0");
-  return v;
-}
-
 pv::EstimatorDef parse_estimator(const std::string& s) {
   const UsageError bad("--estimator: expected backward, lowpass:HZ or window:N, got '" + s + "'");
-  const auto number_after = [&](std::size_t colon) {
-    try {
-      std::size_t used = 0;
-      const double v = std::stod(s.substr(colon + 1), &used);
-      if (used + colon + 1 == s.size()) return v;
-    } catch (const std::exception&) {
-    }
-    throw bad;
-  };
   pv::EstimatorDef e;
   if (s == "backward") return e;
   if (s.rfind("lowpass:", 0) == 0) {
     e.kind = pv::EstimatorKind::low_pass;
-    e.cutoff_hz = number_after(7);
+    e.cutoff_hz = parse_number("--estimator lowpass:HZ", s.substr(8), 1e-3, 1e6);
   } else if (s.rfind("window:", 0) == 0) {
     e.kind = pv::EstimatorKind::window_difference;
-    const double n = number_after(6);
-    if (n != std::floor(n)) throw bad;
-    e.window = static_cast<int>(n);
+    e.window = static_cast<int>(parse_integer("--estimator window:N", s.substr(7), 1, 100000));
   } else {
     throw bad;
   }
@@ -128,22 +106,22 @@ Setup parse_setup(const Args& a, bool need_plant) {
   Setup s;
   if (need_plant && (!a.has("--mass") || !a.has("--damping")))
     throw UsageError("passivity: --mass M and --damping b are required (or --device NAME)");
-  s.plant.mass_kg = positive(a, "--mass", 1.0);
-  s.plant.damping_n_s_per_m = non_negative(a, "--damping", 1.0);
-  s.plant.coulomb_n = non_negative(a, "--coulomb", 0.0);
-  s.plant.quantum_m = non_negative(a, "--quantum", 0.0);
-  s.plant.current_lag_s = non_negative(a, "--lag", 0.0);
+  s.plant.mass_kg = a.number("--mass", 1.0, 1e-6, 1e4);
+  s.plant.damping_n_s_per_m = a.number("--damping", 1.0, 0.0, 1e6);
+  s.plant.coulomb_n = a.number("--coulomb", 0.0, 0.0, 1e4);
+  s.plant.quantum_m = a.number("--quantum", 0.0, 0.0, 1.0);
+  s.plant.current_lag_s = a.number("--lag", 0.0, 0.0, 1.0);
   if (a.has("--hand")) {
-    const Eigen::Vector3d h = a.vec3("--hand");
+    const Eigen::Vector3d h = a.vec3("--hand", 0.0, 1e6);
     s.plant.hand.active = true;
     s.plant.hand.mass_kg = h[0];
     s.plant.hand.stiffness_n_per_m = h[1];
     s.plant.hand.damping_n_s_per_m = h[2];
-    s.plant.hand.target_m = a.number("--hand-target", 0.0);
+    s.plant.hand.target_m = a.number("--hand-target", 0.0, -10.0, 10.0);
   }
-  s.render.period_s = positive(a, "--period", 1e-3);
-  s.render.damping_n_s_per_m = a.number("--wall-damping", 0.0);
-  s.render.delay_samples = static_cast<int>(a.integer("--delay", 0));
+  s.render.period_s = a.number("--period", 1e-3, 1e-6, 1.0);
+  s.render.damping_n_s_per_m = a.number("--wall-damping", 0.0, -1e6, 1e6);
+  s.render.delay_samples = static_cast<int>(a.integer("--delay", 0, 0, 1000));
   const std::string mode = a.text("--mode", "bilateral");
   if (mode != "bilateral" && mode != "wall")
     throw UsageError("--mode: expected bilateral or wall, got '" + mode + "'");
@@ -157,11 +135,10 @@ Setup parse_setup(const Args& a, bool need_plant) {
                                       : engine::PassivityObserver::classic;
   const double m_total = pv::linear_part(s.plant).mass_kg;
   s.render.pc.max_damping_n_s_per_m =
-      non_negative(a, "--pc-max-damping", 0.5 * m_total / s.render.period_s);
-  s.run.duration_s = positive(a, "--duration", 20.0);
-  s.run.push_n = non_negative(a, "--push", 1.0);
-  s.threads = static_cast<int>(a.integer("--threads", 2));
-  if (s.threads < 1 || s.threads > 64) throw UsageError("--threads: must be within 1 .. 64");
+      a.number("--pc-max-damping", 0.5 * m_total / s.render.period_s, 0.0, 1e12);
+  s.run.duration_s = a.number("--duration", 20.0, 1e-3, 86400.0);
+  s.run.push_n = a.number("--push", 1.0, 0.0, 1e4);
+  s.threads = static_cast<int>(a.integer("--threads", 2, 1, 64));
   return s;
 }
 
@@ -210,7 +187,9 @@ Series thin(const std::string& label, const std::vector<double>& x, const std::v
 }
 
 std::filesystem::path prepare(const std::string& dir) {
-  std::filesystem::create_directories(dir);
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw UsageError("--out: cannot create '" + dir + "': " + ec.message());
   return std::filesystem::path(dir);
 }
 
@@ -407,7 +386,7 @@ int run_device(const Args& a, const Setup& s) {
   pv::DeviceAxisDef def;
   def.rate_hz = 1.0 / s.render.period_s;
   def.wall_damping_n_s_per_m = s.render.damping_n_s_per_m;
-  def.preload_n = positive(a, "--preload", def.preload_n);
+  def.preload_n = a.number("--preload", def.preload_n, 1e-3, 1e3);
   def.duration_s = a.has("--duration") ? s.run.duration_s : def.duration_s;
   std::stringstream list(a.text("--without"));
   for (std::string w; std::getline(list, w, ',');) {
@@ -541,11 +520,11 @@ void map_json(Json& j, const char* key, const pv::StabilityMap& m) {
 
 int run_sweep(const Args& a, const Setup& s) {
   pv::MapDef map;
-  map.k_count = static_cast<int>(a.integer("--k-count", map.k_count));
-  map.b_count = static_cast<int>(a.integer("--b-count", map.b_count));
-  map.b_min_n_s_per_m = a.number("--b-min", 0.0);
-  map.b_max_n_s_per_m = a.number("--b-max", 2.0 * s.plant.damping_n_s_per_m);
-  map.max_delay = static_cast<int>(a.integer("--max-delay", map.max_delay));
+  map.k_count = static_cast<int>(a.integer("--k-count", map.k_count, 1, 10000));
+  map.b_count = static_cast<int>(a.integer("--b-count", map.b_count, 1, 10000));
+  map.b_min_n_s_per_m = a.number("--b-min", 0.0, 0.0, 1e6);
+  map.b_max_n_s_per_m = a.number("--b-max", 2.0 * s.plant.damping_n_s_per_m, 0.0, 1e6);
+  map.max_delay = static_cast<int>(a.integer("--max-delay", map.max_delay, 0, 1000));
   map.threads = s.threads;
   const pv::StabilityMap kb = pv::sweep_k_b(s.plant, s.render, s.run, map);
   const pv::StabilityMap kd = pv::sweep_k_delay(s.plant, s.render, s.run, map);
@@ -608,7 +587,7 @@ int run_scene(const Args& a, const Setup& s) {
     def.axis = axis;
     def.rate_hz = scene.def.run.haptic_rate_hz;
     def.wall_damping_n_s_per_m = w.material.damping_n_s_per_m;
-    def.preload_n = positive(a, "--preload", def.preload_n);
+    def.preload_n = a.number("--preload", def.preload_n, 1e-3, 1e3);
     def.duration_s = a.has("--duration") ? s.run.duration_s : def.duration_s;
     const pv::DeviceAxisResult r = pv::find_device_k_stable_axes(model, def, {axis}, s.threads)[0];
     const double K = w.material.stiffness_n_per_m;
@@ -657,6 +636,8 @@ int run_passivity_command(const std::vector<std::string>& argv) {
     const bool device = a.has("--device") || a.has("--scene");
     if (device && sweep) throw UsageError("passivity sweep: --device is not supported");
     const Setup s = parse_setup(a, !device);
+    // the folder before the runs: new, empty, or --force (its earlier files replaced)
+    if (a.has("--out")) prepare_out_dir(a, "", {"*.png", "*.csv", "summary.json", "sweep.json"});
     if (a.has("--scene")) return run_scene(a, s);
     if (device) return run_device(a, s);
     return sweep ? run_sweep(a, s) : run_one_dof(a, s);

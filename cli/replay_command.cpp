@@ -18,7 +18,8 @@ int run_replay_command(const std::vector<std::string>& argv) {
     std::cout << args.usage(
         "hapto replay FILE: plays a recording (hapto run --record FILE) back through the\n"
         "engine in virtual time and compares every command with the recorded one, bit for\n"
-        "bit. Exit status 0 when all match, 1 when any differs.");
+        "bit. Exit status 0 when all match, 1 when any differs or there was nothing to\n"
+        "compare (a recording without ticks).");
     return 0;
   }
   if (args.positional().empty()) throw UsageError("replay: which recording? (hapto replay FILE)");
@@ -32,6 +33,9 @@ int run_replay_command(const std::vector<std::string>& argv) {
                                                                 "scenes/default.yaml (embedded)"))
                : engine::load_scene(scene_file);
   const engine::ReplayResult r = engine::replay(scene, rec, engine::engine_def_for(scene));
+  // a recording without ticks matches nothing: it is never reported as identical
+  const bool compared = r.ticks > 0;
+  const bool identical = compared && r.mismatches == 0;
   Json j;
   j.begin_object();
   j.value("recording", args.positional()[0]);
@@ -43,19 +47,21 @@ int run_replay_command(const std::vector<std::string>& argv) {
   j.value("first_mismatch_tick", static_cast<long long>(r.first_mismatch));
   j.value("max_torque_difference_nm", r.max_torque_difference);
   j.value("truncated", rec.truncated);
-  j.value("bit_for_bit", r.mismatches == 0);
+  j.value("compared", compared);
+  j.value("bit_for_bit", identical);
   j.end_object();
   if (args.has("--json")) {
     std::cout << j.str() << "\n";
   } else {
     std::cout << "hapto replay: " << r.ticks << " ticks, " << r.steps << " physics steps: "
-              << (r.mismatches == 0
+              << (!compared ? "no ticks in the recording: nothing was compared"
+                  : r.mismatches == 0
                       ? "every command identical, bit for bit"
                       : std::to_string(r.mismatches) + " commands differ (first at tick " +
                             std::to_string(r.first_mismatch) + ")")
               << (rec.truncated ? " (the recording was cut short)" : "") << "\n";
   }
-  return r.mismatches == 0 ? 0 : 1;
+  return identical ? 0 : 1;
 }
 
 }  // namespace hapto::cli

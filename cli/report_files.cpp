@@ -1,6 +1,7 @@
 // report_files.cpp: CSV and PNG plots of the Figs. 6-8 trajectory.
 #include "cli/report_files.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -18,6 +19,24 @@ const plot::Rgb kJointColour[3] = {{200, 30, 30}, {30, 90, 200}, {20, 150, 60}};
 
 std::string fail_message(const std::string& path, const char* what) {
   return "cannot write '" + path + "': " + what;
+}
+
+// the absolute path with symlinks and ".." resolved as far as it exists, without a
+// trailing separator
+std::filesystem::path resolved(const std::filesystem::path& p) {
+  std::error_code ec;
+  std::filesystem::path r = std::filesystem::weakly_canonical(std::filesystem::absolute(p), ec);
+  if (ec) r = std::filesystem::absolute(p).lexically_normal();
+  return r.filename().empty() ? r.parent_path() : r;
+}
+
+// name matches pattern, whose one '*' stands for any characters
+bool matches(const std::string& name, const std::string& pattern) {
+  const std::size_t star = pattern.find('*');
+  if (star == std::string::npos) return name == pattern;
+  const std::string head = pattern.substr(0, star), tail = pattern.substr(star + 1);
+  return name.size() >= head.size() + tail.size() && name.rfind(head, 0) == 0 &&
+         name.compare(name.size() - tail.size(), tail.size(), tail) == 0;
 }
 
 // one plot of three joint torques over time
@@ -60,6 +79,59 @@ void write_file_atomic(const std::string& path, const std::string& text) {
     std::remove(tmp.c_str());
     throw std::runtime_error(fail_message(path, std::strerror(err)));
   }
+}
+
+bool same_file(const std::filesystem::path& a, const std::filesystem::path& b) {
+  std::error_code ec;
+  return std::filesystem::equivalent(a, b, ec) || resolved(a) == resolved(b);
+}
+
+bool within(const std::filesystem::path& p, const std::filesystem::path& dir) {
+  if (same_file(p, dir)) return true;
+  const std::filesystem::path rp = resolved(p), rd = resolved(dir);
+  return std::mismatch(rd.begin(), rd.end(), rp.begin(), rp.end()).first == rd.end();
+}
+
+std::filesystem::path prepare_out_dir(const Args& args, const std::string& fallback,
+                                      const std::vector<std::string>& own,
+                                      const std::vector<std::string>& inputs) {
+  namespace fs = std::filesystem;
+  const fs::path dir = args.text("--out", fallback);
+  const std::string shown = "--out: '" + dir.string() + "'";
+  std::error_code ec;
+  if (fs::exists(dir, ec) && !fs::is_directory(dir, ec)) {
+    throw UsageError(shown + " is a file, not a folder");
+  }
+  // the earlier outputs of this command there, none of them an input
+  std::vector<fs::path> earlier;
+  bool others = false;
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    const bool mine =
+        std::any_of(own.begin(), own.end(), [&](const std::string& p) { return matches(name, p); });
+    others = others || !mine;
+    if (!mine) continue;
+    for (const std::string& in : inputs) {
+      if (within(in, it->path())) {
+        throw UsageError(shown + ": '" + name + "' is an output of this command and its input '" +
+                         in + "': outputs never replace an input");
+      }
+    }
+    earlier.push_back(it->path());
+  }
+  if ((others || !earlier.empty()) && args.has("--out") && !args.has("--force")) {
+    throw UsageError(shown +
+                     " has files in it, which hapto never writes over: choose an empty or new "
+                     "folder, or add --force to replace hapto's own earlier outputs there");
+  }
+  for (const fs::path& p : earlier) {
+    fs::remove_all(p, ec);
+    if (ec)
+      throw UsageError(shown + ": cannot remove the earlier '" + p.string() + "': " + ec.message());
+  }
+  fs::create_directories(dir, ec);
+  if (ec) throw UsageError(shown + ": cannot create the folder: " + ec.message());
+  return dir;
 }
 
 void write_device_report_files(const std::string& dir, const device::DeviceModel& model,

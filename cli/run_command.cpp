@@ -1,8 +1,9 @@
 // run_command.cpp: a scene on the dual-rate engine, with frames, trace and summary.
 //
 // With the simulated device the run is in virtual time unless --realtime (two threads
-// on the wall clock, as with a real device). SIGINT or SIGTERM fades the force out,
-// then everything written so far is closed and the summary is still written.
+// on the wall clock, as with a real device). SIGINT, SIGTERM, SIGHUP or SIGPIPE fades the
+// force out, then everything written so far is closed and the summary is still written.
+// No output replaces an input or another output (report_files.hpp).
 #include "cli/run_command.hpp"
 
 #include <unistd.h>
@@ -32,22 +33,67 @@ namespace {
 volatile std::sig_atomic_t g_stop_signal = 0;
 extern "C" void on_stop_signal(int sig) { g_stop_signal = sig; }
 
+// the signals that end a run cleanly: ^C, kill, a closed terminal, a closed pipe
+constexpr int kStopSignals[] = {SIGINT, SIGTERM, SIGHUP, SIGPIPE};
+
 struct SignalGuard {
-  struct sigaction old_int {
-  }, old_term{};
+  struct sigaction old[std::size(kStopSignals)]{};
   SignalGuard() {
     g_stop_signal = 0;
     struct sigaction sa {};
     sa.sa_handler = on_stop_signal;
     sigemptyset(&sa.sa_mask);
-    sigaction(SIGINT, &sa, &old_int);
-    sigaction(SIGTERM, &sa, &old_term);
+    for (std::size_t k = 0; k < std::size(kStopSignals); ++k) {
+      sigaction(kStopSignals[k], &sa, &old[k]);
+    }
   }
   ~SignalGuard() {
-    sigaction(SIGINT, &old_int, nullptr);
-    sigaction(SIGTERM, &old_term, nullptr);
+    for (std::size_t k = 0; k < std::size(kStopSignals); ++k) {
+      sigaction(kStopSignals[k], &old[k], nullptr);
+    }
   }
 };
+
+// what the run writes into --out (frames/ is a folder)
+const std::vector<std::string> kRunOutputs = {"summary.json", "trace.csv", "force.png",
+                                              "position.png", "frames"};
+
+// the files a run reads: the scene, the device model, the serial port
+std::vector<std::string> run_inputs(const std::string& scene_file, bool have_scene,
+                                    const std::string& device_name) {
+  std::vector<std::string> in;
+  if (have_scene) in.push_back(scene_file);
+  for (const char* kind : {"sim:", "serial:"}) {
+    const std::string k(kind);
+    if (device_name.rfind(k, 0) == 0) in.push_back(device_name.substr(k.size()));
+  }
+  return in;
+}
+
+// the recording replaces neither an input nor another output, and only an earlier recording
+void check_record_path(const std::string& rec, const std::string& out,
+                       const std::vector<std::string>& inputs) {
+  for (const std::string& in : inputs) {
+    if (same_file(rec, in)) {
+      throw UsageError("--record: '" + rec + "' is this run's input '" + in +
+                       "': a recording never replaces an input");
+    }
+  }
+  for (const std::string& name : kRunOutputs) {
+    if (within(rec, std::filesystem::path(out) / name)) {
+      throw UsageError("--record: '" + rec + "' is the run's own " + name + " in --out '" + out +
+                       "'");
+    }
+  }
+  std::error_code ec;
+  if (std::filesystem::is_directory(rec, ec))
+    throw UsageError("--record: '" + rec + "' is a folder");
+  if (std::filesystem::is_regular_file(rec, ec) && !engine::is_recording_file(rec)) {
+    throw UsageError("--record: '" + rec +
+                     "' exists and is not a hapto recording (a recording replaces only an "
+                     "earlier recording)");
+  }
+}
 
 void progress(double done, double total) {
   if (!isatty(2) || total <= 0.0) return;
@@ -88,6 +134,7 @@ int run_run_command(const std::vector<std::string>& argv) {
              {"--record", "FILE", "record the run for replay (hapto replay)"},
              {"--size", "WxH", "frame size (default 640x480)"},
              {"--no-frames", "", "run without rendering"},
+             kForceFlag,
              {"--json", "", "print the summary as one JSON object on stdout"}},
             1);
   if (args.help()) {
@@ -113,21 +160,33 @@ int run_run_command(const std::vector<std::string>& argv) {
     throw UsageError("--virtual-time: only the simulated device runs on virtual time");
   }
   const bool realtime = !simulated || args.has("--realtime");
-  const double duration = args.number("--duration", simulated ? scene.def.run.duration_s : 0.0);
-  if (!(duration >= 0.0 && duration <= 86400.0) || (simulated && duration <= 0.0)) {
-    throw UsageError("--duration: expected 0 < S <= 86400 seconds");
+  const double duration =
+      args.number("--duration", simulated ? scene.def.run.duration_s : 0.0, 0.0, 86400.0);
+  if ((simulated || duration != 0.0) && duration < 1e-3) {
+    throw UsageError(
+        "--duration: expected 0.001 <= S <= 86400 seconds (0 on a real device: "
+        "until stopped)");
   }
   int width = 640, height = 480;
   args.frame_size(width, height);
+  // the outputs: none replaces an input or another output (the default folder is reused)
   const std::string out = args.text("--out", "hapto-out/run");
-  std::filesystem::create_directories(out);
+  const std::vector<std::string> inputs = run_inputs(scene_file, have_scene, device_name);
+  if (args.has("--record")) check_record_path(args.text("--record"), out, inputs);
+  auto device = make_device(scene, device_name, realtime);
+  prepare_out_dir(args, "hapto-out/run", kRunOutputs, inputs);
 
   // the engine, its frames and its trace
-  auto device = make_device(scene, device_name, realtime);
   engine::EngineDef def = engine::engine_def_for(scene);
   if (args.has("--no-frames")) def.frame_rate_hz = 0.0;
   engine::Engine engine(scene, *device, def);
-  if (args.has("--record")) engine.record(args.text("--record"), scene_file, device_name);
+  if (args.has("--record")) {
+    try {
+      engine.record(args.text("--record"), scene_file, device_name);
+    } catch (const std::runtime_error& e) {
+      throw UsageError(std::string("--record: ") + e.what());
+    }
+  }
   SceneFramesDef fd;
   fd.folder = (std::filesystem::path(out) / "frames").string();
   fd.width = width;
@@ -244,6 +303,7 @@ int run_run_command(const std::vector<std::string>& argv) {
     if (!e->empty()) std::fprintf(stderr, "hapto run: %s\n", e->c_str());
   }
   if (frames.error()) std::fprintf(stderr, "hapto run: %s\n", frames.error()->c_str());
+  std::fflush(stdout);  // while SIGPIPE still stops cleanly; main reports a failed write
   return files_error.empty() && summary_error.empty() ? 0 : 4;
 }
 

@@ -2,7 +2,6 @@
 #include "cli/touch_command.hpp"
 
 #include <cstdio>
-#include <cstdlib>
 #include <iostream>
 
 #include "cli/args.hpp"
@@ -33,29 +32,24 @@ int run_touch_command(const std::vector<std::string>& argv) {
     throw UsageError("touch: --mesh FILE and --sphere-radius R are required");
   }
   engine::TouchDef def;
-  def.sphere_radius = args.number("--sphere-radius", 0.05);
-  def.depth = args.number("--depth", def.depth);
-  def.stiffness = args.number("--stiffness", def.stiffness);
-  def.ticks = static_cast<int>(args.integer("--ticks", def.ticks));
-  if (!(def.sphere_radius > 0.0) || !(def.depth > 0.0) || def.depth >= def.sphere_radius) {
-    throw UsageError("touch: need 0 < --depth < --sphere-radius");
-  }
-  if (!(def.stiffness > 0.0) || def.ticks < 1)
-    throw UsageError("touch: --stiffness and --ticks must be positive");
-  def.proxy_radius = args.number("--proxy-radius", 0.0);
-  if (def.proxy_radius < 0.0 || def.proxy_radius >= def.sphere_radius) {
+  def.sphere_radius = args.number("--sphere-radius", 0.05, 1e-4, 10.0);
+  def.depth = args.number("--depth", def.depth, 1e-6, 1.0);
+  def.stiffness = args.number("--stiffness", def.stiffness, 1.0, 1e6);  // a scene's range
+  def.ticks = static_cast<int>(args.integer("--ticks", def.ticks, 1, 10'000'000));
+  if (def.depth >= def.sphere_radius) throw UsageError("touch: need --depth < --sphere-radius");
+  def.proxy_radius = args.number("--proxy-radius", 0.0, 0.0, 1.0);
+  if (def.proxy_radius >= def.sphere_radius) {
     throw UsageError("touch: need 0 <= --proxy-radius < --sphere-radius");
   }
   // the mesh: a file, or a generated icosphere
   const std::string name = args.text("--mesh");
   engine::TriangleMesh mesh;
   if (name.rfind("icosphere:", 0) == 0) {
-    const long level = std::strtol(name.c_str() + 10, nullptr, 10);
-    if (level < 0 || level > 9) throw UsageError("touch: icosphere:LEVEL needs 0 <= LEVEL <= 9");
+    const long long level = parse_integer("--mesh icosphere:LEVEL", name.substr(10), 0, 9);
     mesh = engine::make_icosphere(def.sphere_radius, static_cast<int>(level));
   } else {
     engine::MeshImportDef imp;
-    imp.scale = args.number("--scale", 1.0);
+    imp.scale = args.number("--scale", 1.0, 1e-9, 1e6);  // a scene's range: never mirrored
     mesh = engine::import_mesh(name, imp);
   }
   const engine::TouchResult r = engine::run_touch_probe(mesh, def);

@@ -13,5 +13,5 @@ if [ "$unformatted" != 0 ]; then
 fi
 # the suite, then the main job once so a broken first command is caught
 (cd build && ctest --output-on-failure -j"$(nproc 2>/dev/null || echo 2)")
-./build/bin/hapto run --duration 1 --out build/main-job >/dev/null
+./build/bin/hapto run --duration 1 --force --out build/main-job >/dev/null
 echo "test.sh: main job ok"

@@ -25,6 +25,8 @@ hapto_test(device_tests
 hapto_test(cli_tests
   cli/plot_test.cpp
   cli/cli_test.cpp
+  cli/flags_test.cpp
+  cli/outputs_test.cpp
   cli/run_test.cpp
   cli/scene_check_test.cpp)
 add_dependencies(cli_tests hapto)

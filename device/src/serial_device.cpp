@@ -3,6 +3,7 @@
 #include "hapto/device/serial_device.hpp"
 
 #include "hapto/device/clock.hpp"
+#include "hapto/device/yaml_reader.hpp"
 
 #include <fcntl.h>
 #include <poll.h>
@@ -71,12 +72,14 @@ void SerialDevice::open() {
   // non-blocking, not our controlling terminal
   const int fd = ::open(path_.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
   if (fd < 0) {
-    throw std::runtime_error("serial:" + path_ + ": cannot open: " + std::strerror(errno));
+    throw InputError("serial:" + path_, 0, 0, "device",
+                     std::string("cannot open: ") + std::strerror(errno));
   }
   const auto fail = [&](const char* what) {
     const int e = errno;
     ::close(fd);
-    throw std::runtime_error("serial:" + path_ + ": " + what + ": " + std::strerror(e));
+    throw InputError("serial:" + path_, 0, 0, "device",
+                     std::string(what) + ": " + std::strerror(e));
   };
   if (!::isatty(fd)) fail("not a serial (tty) device");
 

@@ -4,9 +4,16 @@
 // then records: u8 tag ('T' tick, 'S' step) and its fields in a fixed order.
 #include "hapto/engine/recording.hpp"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <cerrno>
+#include <cmath>
 #include <cstring>
 #include <stdexcept>
+
+#include "hapto/device/yaml_reader.hpp"
 
 namespace hapto::engine {
 
@@ -85,10 +92,31 @@ void encode(const StepRecord& r, Bytes& b) {
   b.put(r.impulses_tick);
 }
 
+// a device or a FIFO is written in place; a regular file (or a new one) is not
+bool written_in_place(const std::string& path) {
+  struct stat st {};
+  return ::stat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode);
+}
+
 }  // namespace
 
 Recorder::Recorder(const std::string& path, const RecordingHeader& h) : path_(path) {
-  file_ = std::fopen(path.c_str(), "wb");
+  if (written_in_place(path)) {
+    file_ = std::fopen(path.c_str(), "wb");
+  } else {
+    std::string temp = path + ".XXXXXX";
+    const int fd = ::mkstemp(temp.data());
+    if (fd >= 0) {
+      (void)::fchmod(fd, 0644);
+      file_ = ::fdopen(fd, "wb");
+      if (file_) {
+        temp_path_ = temp;
+      } else {
+        ::close(fd);
+        std::remove(temp.c_str());
+      }
+    }
+  }
   if (!file_) {
     throw std::runtime_error(path + ": cannot write the recording: " + std::strerror(errno));
   }
@@ -147,29 +175,49 @@ bool Recorder::drain() noexcept {
 
 bool Recorder::close() noexcept {
   if (!file_) return error_.empty();
-  const bool ok = drain();
+  bool ok = drain();
+  if (ok && !temp_path_.empty()) ok = ::fsync(::fileno(file_)) == 0;  // durable, then renamed
   const bool closed = std::fclose(file_) == 0;
   file_ = nullptr;
-  if (ok && !closed) error_ = path_ + ": closing the recording failed: " + std::strerror(errno);
-  return ok && closed;
+  if (!closed || (!ok && error_.empty())) {
+    error_ = path_ + ": closing the recording failed: " + std::strerror(errno);
+  }
+  if (temp_path_.empty()) return error_.empty();
+  if (error_.empty() && std::rename(temp_path_.c_str(), path_.c_str()) != 0) {
+    error_ = path_ + ": renaming the recording into place failed: " + std::strerror(errno);
+  }
+  if (!error_.empty()) error_ += " (what was recorded is in " + temp_path_ + ")";
+  return error_.empty();
+}
+
+bool is_recording_file(const std::string& path) {
+  std::FILE* f = written_in_place(path) ? nullptr : std::fopen(path.c_str(), "rb");
+  if (!f) return false;
+  char head[sizeof kMagic] = {};
+  const bool ok = std::fread(head, 1, sizeof head, f) == sizeof head &&
+                  std::memcmp(head, kMagic, sizeof kMagic) == 0;
+  std::fclose(f);
+  return ok;
 }
 
 Recording read_recording(const std::string& path) {
   std::FILE* f = std::fopen(path.c_str(), "rb");
-  if (!f) throw std::runtime_error(path + ": cannot read the recording: " + std::strerror(errno));
+  if (!f)
+    throw InputError(path, 0, 0, "recording", std::string("cannot read: ") + std::strerror(errno));
   std::vector<unsigned char> buf;
   unsigned char chunk[65536];
   std::size_t n;
   while ((n = std::fread(chunk, 1, sizeof chunk, f)) > 0) buf.insert(buf.end(), chunk, chunk + n);
   std::fclose(f);
   if (buf.size() < 12 || std::memcmp(buf.data(), kMagic, 8) != 0) {
-    throw std::runtime_error(path + ": not a hapto recording (no HAPTOREC header)");
+    throw InputError(path, 0, 0, "header", "not a hapto recording (no HAPTOREC header)");
   }
   Reader r{buf, 8};
   const auto version = r.get<std::uint32_t>();
   if (version != kVersion) {
-    throw std::runtime_error(path + ": recording version " + std::to_string(version) +
-                             " (this build reads " + std::to_string(kVersion) + ")");
+    throw InputError(
+        path, 0, 0, "version",
+        std::to_string(version) + " (this build reads " + std::to_string(kVersion) + ")");
   }
   Recording rec;
   rec.header.scene = r.str(1 << 16);
@@ -177,7 +225,18 @@ Recording read_recording(const std::string& path) {
   rec.header.haptic_rate_hz = r.get<double>();
   rec.header.physics_step_s = r.get<double>();
   rec.header.physics = r.get<std::uint8_t>() != 0;
-  if (!r.ok) throw std::runtime_error(path + ": the recording's header is cut short");
+  if (!r.ok) throw InputError(path, 0, 0, "header", "cut short");
+  // the rates the engine accepts (HapticLoopDef.rate_hz, PhysicsDef.step_s)
+  const auto check = [&](const char* field, double v, double lo, double hi, const char* unit) {
+    if (!(std::isfinite(v) && v >= lo && v <= hi)) {
+      char what[128];
+      std::snprintf(what, sizeof what, "%g is outside [%g, %g] %s (a corrupt recording)", v, lo, hi,
+                    unit);
+      throw InputError(path, 0, 0, field, what);
+    }
+  };
+  check("haptic_rate_hz", rec.header.haptic_rate_hz, 500.0, 4000.0, "Hz");
+  check("physics_step_s", rec.header.physics_step_s, 1e-6, 0.1, "s");
   // records until the end; a record cut by a stop is dropped
   while (r.at < buf.size()) {
     const std::size_t start = r.at;
@@ -205,8 +264,8 @@ Recording read_recording(const std::string& path) {
       s.impulses_tick = r.get<std::uint64_t>();
       if (r.ok) rec.steps.push_back(s);
     } else {
-      throw std::runtime_error(path + ": byte " + std::to_string(start) +
-                               ": unknown record tag (a corrupt recording)");
+      throw InputError(path, 0, 0, "byte " + std::to_string(start),
+                       "unknown record tag (a corrupt recording)");
     }
     if (!r.ok) {
       rec.truncated = true;

@@ -14,10 +14,8 @@ struct Result {
   std::string out;  // stdout and stderr together
 };
 
-// build/bin/hapto ARGS, with ENV assignments in front (e.g. "VAR=value")
-inline Result run(const std::string& args, const std::string& env = "") {
-  const std::string cmd =
-      env + " " + std::string(HAPTO_BINARY_DIR) + "/bin/hapto " + args + " 2>&1";
+// a shell command line's exit status and what it printed
+inline Result run_shell(const std::string& cmd) {
   Result r;
   FILE* p = popen(cmd.c_str(), "r");
   if (p == nullptr) return r;
@@ -27,6 +25,16 @@ inline Result run(const std::string& args, const std::string& env = "") {
   const int st = pclose(p);
   r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
   return r;
+}
+
+// build/bin/hapto ARGS, with ENV assignments in front (e.g. "VAR=value")
+inline Result run(const std::string& args, const std::string& env = "") {
+  return run_shell(env + " " + std::string(HAPTO_BINARY_DIR) + "/bin/hapto " + args + " 2>&1");
+}
+
+// build/bin/hapto ARGS with its stdout into FILE (out holds stderr only)
+inline Result run_stdout_to(const std::string& args, const std::string& file) {
+  return run_shell(std::string(HAPTO_BINARY_DIR) + "/bin/hapto " + args + " 2>&1 >" + file);
 }
 
 // the number after "KEY": in a JSON text (-1e300 when the key is missing)

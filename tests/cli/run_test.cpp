@@ -1,9 +1,11 @@
 // run_test.cpp: `hapto run`, the main job, as a user and a signal see it.
 //
 // Properties: the default run writes frames, trace, plots and a summary with the stable
-// keys, at the haptic rate in virtual time; SIGINT or SIGTERM at a random (seeded)
-// moment of a real-time run stops it within a second: the force fades to zero, the
-// recording is readable and replays bit for bit, the summary is written; with no EGL
+// keys, at the haptic rate in virtual time; SIGINT, SIGTERM, SIGHUP or SIGPIPE at a random
+// (seeded) moment of a real-time run stops it within a second: the force fades to zero,
+// the recording is readable and replays bit for bit, the summary is written; a recording
+// stays under a temporary name until the run ends, so a killed run leaves the previous
+// one intact; a closed stdout is an error after every file is written; with no EGL
 // vendor the run goes on without frames; a recording to a full disk fails cleanly and
 // the run goes on.
 #include <fcntl.h>
@@ -72,8 +74,8 @@ TEST(MainJob, DefaultRunWritesFramesTraceAndSummary) {
   EXPECT_NE(read_file(dir / "summary.json").find("\"physics_steps\": 1000"), std::string::npos);
 }
 
-// spawn hapto with args; returns the pid
-pid_t spawn(const std::vector<std::string>& args) {
+// spawn hapto with args (stdout into stdout_fd, else /dev/null); returns the pid
+pid_t spawn(const std::vector<std::string>& args, int stdout_fd = -1) {
   std::vector<std::string> all{std::string(HAPTO_BINARY_DIR) + "/bin/hapto"};
   all.insert(all.end(), args.begin(), args.end());
   std::vector<char*> argv;
@@ -81,7 +83,11 @@ pid_t spawn(const std::vector<std::string>& args) {
   argv.push_back(nullptr);
   posix_spawn_file_actions_t fa;
   posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
+  if (stdout_fd >= 0) {
+    posix_spawn_file_actions_adddup2(&fa, stdout_fd, 1);
+  } else {
+    posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
+  }
   pid_t pid = -1;
   posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ);
   posix_spawn_file_actions_destroy(&fa);
@@ -105,7 +111,7 @@ TEST(MainJob, SignalsStopARealTimeRunCleanlyAtRandomMoments) {
   std::mt19937 rng(20261213);
   std::uniform_real_distribution<double> when(0.3, 1.5);
   int k = 0;
-  for (int sig : {SIGINT, SIGTERM}) {
+  for (int sig : {SIGINT, SIGTERM, SIGHUP, SIGPIPE}) {
     const fs::path dir = fs::temp_directory_path() / ("hapto_run_signal_" + std::to_string(k++));
     fs::remove_all(dir);
     fs::create_directories(dir);
@@ -133,6 +139,66 @@ TEST(MainJob, SignalsStopARealTimeRunCleanlyAtRandomMoments) {
     // and the CLI says so too
     EXPECT_EQ(run("replay " + rec).status, 0);
   }
+}
+
+// the first file in dir whose name starts with prefix, waiting up to 10 s for it
+fs::path wait_for_file(const fs::path& dir, const std::string& prefix) {
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  while (std::chrono::steady_clock::now() < until) {
+    for (const fs::directory_entry& e : fs::directory_iterator(dir)) {
+      if (e.path().filename().string().rfind(prefix, 0) == 0) return e.path();
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return {};
+}
+
+TEST(MainJob, ARecordingIsWrittenUnderATemporaryNameUntilTheRunEnds) {
+  const fs::path dir = fs::temp_directory_path() / "hapto_run_record_tmp";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string rec = (dir / "r.haptorec").string();
+  ASSERT_EQ(run("run --duration 0.2 --no-frames --record " + rec + " --out " + (dir / "a").string())
+                .status,
+            0);
+  const std::string before = read_file(rec);
+  // a real-time run into the same path, killed outright once its recording is under way
+  const pid_t pid = spawn({"run", "--realtime", "--duration", "60", "--no-frames", "--out",
+                           (dir / "b").string(), "--record", rec});
+  ASSERT_GT(pid, 0);
+  const fs::path tmp = wait_for_file(dir, "r.haptorec.");
+  EXPECT_FALSE(tmp.empty()) << "no temporary recording beside " << rec;
+  // under way: past its header and a few hundred ticks (up to 10 s)
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  std::error_code ec;
+  while (!tmp.empty() && fs::file_size(tmp, ec) < 65536 &&
+         std::chrono::steady_clock::now() < until) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  EXPECT_EQ(read_file(rec), before);
+  kill(pid, SIGKILL);
+  waitpid(pid, nullptr, 0);
+  EXPECT_EQ(read_file(rec), before);
+  EXPECT_EQ(run("replay " + rec).status, 0);
+  // the killed run's recording reads up to its last whole record
+  if (!tmp.empty()) {
+    EXPECT_GT(hapto::engine::read_recording(tmp.string()).ticks.size(), 0u);
+  }
+}
+
+TEST(MainJob, AClosedStdoutIsAnErrorAfterTheFilesAreWritten) {
+  const fs::path dir = fs::temp_directory_path() / "hapto_run_closed_stdout";
+  fs::remove_all(dir);
+  int fds[2];
+  ASSERT_EQ(pipe(fds), 0);
+  close(fds[0]);  // nobody reads: the summary on stdout raises SIGPIPE
+  const pid_t pid =
+      spawn({"run", "--duration", "0.2", "--no-frames", "--json", "--out", dir.string()}, fds[1]);
+  close(fds[1]);
+  ASSERT_GT(pid, 0);
+  EXPECT_EQ(wait_for(pid, 60.0), 4);
+  EXPECT_NE(read_file(dir / "summary.json").find("\"physics_steps\""), std::string::npos);
+  EXPECT_TRUE(fs::exists(dir / "trace.csv"));
 }
 
 TEST(MainJob, WithoutAnEglVendorTheRunGoesOnWithoutFrames) {
@@ -166,7 +232,7 @@ TEST(MainJob, BadFlagsAndAMissingSceneAreRefusedWithTheirNames) {
   const Result r = run("run /nonexistent/scene.yaml");
   EXPECT_EQ(r.status, 3);
   EXPECT_NE(r.out.find("/nonexistent/scene.yaml"), std::string::npos) << r.out;
-  EXPECT_EQ(run("replay /nonexistent.haptorec").status, 4);
+  EXPECT_EQ(run("replay /nonexistent.haptorec").status, 3);
 }
 
 }  // namespace

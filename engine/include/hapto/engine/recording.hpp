@@ -85,10 +85,13 @@ class RecordRing {
   std::atomic<std::uint64_t> head_{0}, tail_{0}, dropped_{0};
 };
 
-// records pushed by the two threads, drained into a file by a third (or by the caller)
+// records pushed by the two threads, drained into a file by a third (or by the caller).
+// A regular file is written under a temporary name beside it (PATH.XXXXXX) and renamed
+// over PATH by close(), so an earlier file there stays whole until the run ends (a killed
+// run leaves its recording under the temporary name); a device or FIFO is written directly.
 class Recorder {
  public:
-  // opens (truncates) the file and writes the header; std::runtime_error naming the file
+  // creates the file and writes the header; std::runtime_error naming the file
   Recorder(const std::string& path, const RecordingHeader& header);
   ~Recorder();
 
@@ -96,7 +99,8 @@ class Recorder {
   void push_step(const StepRecord& r) noexcept { steps_.push(r); }
   // write what is queued; false (and error() says why) when the disk refuses
   bool drain() noexcept;
-  // drain and close; false on a write error
+  // drain, close and rename into place; false on a write error (what was written then
+  // stays under the temporary name, which error() names)
   bool close() noexcept;
   const std::string& error() const noexcept { return error_; }
   std::uint64_t dropped() const noexcept { return ticks_.dropped() + steps_.dropped(); }
@@ -104,13 +108,17 @@ class Recorder {
 
  private:
   std::string path_;
+  std::string temp_path_;  // empty when writing path_ directly
   std::FILE* file_ = nullptr;
   RecordRing<TickRecord> ticks_;
   RecordRing<StepRecord> steps_;
   std::string error_;
 };
 
-// read a recording; std::runtime_error naming the file and what is wrong
+// read a recording; InputError naming the file, the field and what is wrong
 Recording read_recording(const std::string& path);
+
+// path is a regular file that starts as a hapto recording does
+bool is_recording_file(const std::string& path);
 
 }  // namespace hapto::engine

@@ -1,0 +1,167 @@
+// outputs_test.cpp: what hapto writes never destroys what the user has.
+//
+// Properties: the recording never replaces the scene or another output, however the path
+// is spelled (a symlink, `..`); an --out folder with files in it is refused unless
+// --force, which removes hapto's own earlier outputs (no old frame is left among the new)
+// and nothing else; the default folder is reused run after run the same way; a file at the
+// --record path is replaced only when it is a recording; output the disk refuses on stdout
+// is an error (exit 4), for every command.
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "run_hapto.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+using hapto_test::Result;
+using hapto_test::run;
+
+const std::string kScene = std::string(HAPTO_SOURCE_DIR) + "/scenes/default.yaml";
+
+fs::path scratch(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("hapto_outputs_" + name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+std::string read_file(const fs::path& p) {
+  std::ifstream f(p);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+// the frame_*.png files in dir
+long count_frames(const fs::path& dir) {
+  long n = 0;
+  if (!fs::exists(dir)) return 0;
+  for (const fs::directory_entry& e : fs::directory_iterator(dir)) {
+    n += e.path().filename().string().rfind("frame_", 0) == 0 ? 1 : 0;
+  }
+  return n;
+}
+
+// a short run without frames: fast, and every file but frames/
+const std::string kShort = "run --duration 0.2 --no-frames ";
+
+TEST(Outputs, TheRecordingNeverReplacesTheSceneOrAnotherOutput) {
+  const fs::path dir = scratch("record");
+  fs::copy_file(kScene, dir / "w2.yaml");
+  fs::create_symlink(dir / "w2.yaml", dir / "alias.yaml");
+  const std::string scene = read_file(dir / "w2.yaml");
+  for (const fs::path& rec : {dir / "w2.yaml", dir / "alias.yaml", dir / "." / "w2.yaml"}) {
+    const Result r = run(kShort + (dir / "w2.yaml").string() + " --record " + rec.string() +
+                         " --out " + (dir / "out").string());
+    EXPECT_EQ(r.status, 2) << rec << "\n" << r.out;
+    EXPECT_NE(r.out.find("--record"), std::string::npos) << r.out;
+    EXPECT_EQ(read_file(dir / "w2.yaml"), scene);
+  }
+  // into the run's own files, spelled directly or through `..`
+  for (const char* name : {"summary.json", "trace.csv", "force.png"}) {
+    const fs::path out = dir / (std::string("o_") + name);
+    for (const fs::path& rec : {out / name, out / ".." / out.filename() / name}) {
+      const Result r = run(kShort + "--record " + rec.string() + " --out " + out.string());
+      EXPECT_EQ(r.status, 2) << rec << "\n" << r.out;
+      EXPECT_NE(r.out.find("--record"), std::string::npos) << r.out;
+    }
+  }
+  // a scene named like an output, inside the folder: --force does not remove it
+  const fs::path o = dir / "o_scene";
+  fs::create_directories(o);
+  fs::copy_file(kScene, o / "summary.json");
+  const Result r = run(kShort + (o / "summary.json").string() + " --force --out " + o.string());
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_NE(r.out.find("--out"), std::string::npos) << r.out;
+  EXPECT_EQ(read_file(o / "summary.json"), scene);
+}
+
+TEST(Outputs, AnOutFolderWithFilesIsRefusedUnlessForce) {
+  const fs::path dir = scratch("nonempty");
+  std::ofstream(dir / "trace.csv") << "the user's own trace\n";
+  std::ofstream(dir / "notes.txt") << "the user's notes\n";
+  fs::create_directories(dir / "frames");
+  std::ofstream(dir / "frames" / "frame_000099.png") << "an old frame";
+  for (const std::string& cmd :
+       {kShort, "capture " + kScene + " --frames 2 --size 32x32 ", std::string("evaluate --quick "),
+        std::string("device report "), std::string("eval gravity --quick "),
+        std::string("passivity --mass 1 --damping 1 --duration 0.1 ")}) {
+    const Result r = run(cmd + "--out " + dir.string());
+    EXPECT_EQ(r.status, 2) << cmd << "\n" << r.out;
+    EXPECT_NE(r.out.find("--out"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("--force"), std::string::npos) << r.out;
+    EXPECT_EQ(read_file(dir / "trace.csv"), "the user's own trace\n");
+    EXPECT_TRUE(fs::exists(dir / "frames" / "frame_000099.png"));
+  }
+  // --force: hapto's own names are replaced, the old frame is gone, the notes stay
+  const Result r = run("run --duration 0.2 --size 32x32 --force --json --out " + dir.string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_EQ(read_file(dir / "trace.csv").rfind("t_s,", 0), 0u);
+  EXPECT_FALSE(fs::exists(dir / "frames" / "frame_000099.png"));
+  EXPECT_EQ(count_frames(dir / "frames"), hapto_test::json_number(r.out, "frames_rendered"));
+  EXPECT_EQ(read_file(dir / "notes.txt"), "the user's notes\n");
+}
+
+TEST(Outputs, TheDefaultFolderIsReusedRunAfterRunWithoutMixing) {
+  const fs::path cwd = scratch("default");
+  const std::string in_cwd = "cd " + cwd.string() + " &&";
+  Result r = run("run --duration 1 --size 32x32 --json", in_cwd);
+  ASSERT_EQ(r.status, 0) << r.out;
+  const fs::path out = cwd / "hapto-out" / "run";
+  EXPECT_EQ(count_frames(out / "frames"), hapto_test::json_number(r.out, "frames_rendered"));
+  std::ofstream(out / "notes.txt") << "kept\n";
+  r = run("run --duration 0.3 --size 32x32 --json", in_cwd);
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_EQ(count_frames(out / "frames"), hapto_test::json_number(r.out, "frames_rendered"));
+  EXPECT_LT(count_frames(out / "frames"), 15);
+  EXPECT_EQ(read_file(out / "notes.txt"), "kept\n");
+  // capture's default folder too
+  for (int k = 0; k < 2; ++k) {
+    r = run("capture " + kScene + " --frames " + std::to_string(3 - k) + " --size 32x32", in_cwd);
+    ASSERT_EQ(r.status, 0) << r.out;
+  }
+  EXPECT_EQ(count_frames(cwd / "hapto-out" / "capture"), 2);
+}
+
+TEST(Outputs, AFileAtTheRecordPathIsReplacedOnlyWhenItIsARecording) {
+  const fs::path dir = scratch("record_path");
+  std::ofstream(dir / "notes.txt") << "not a recording\n";
+  Result r =
+      run(kShort + "--record " + (dir / "notes.txt").string() + " --out " + (dir / "a").string());
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_NE(r.out.find("--record"), std::string::npos) << r.out;
+  EXPECT_EQ(read_file(dir / "notes.txt"), "not a recording\n");
+  const std::string rec = (dir / "run.haptorec").string();
+  for (const char* out : {"b", "c"}) {
+    r = run(kShort + "--record " + rec + " --out " + (dir / out).string());
+    ASSERT_EQ(r.status, 0) << r.out;
+  }
+  EXPECT_EQ(run("replay " + rec).status, 0);
+}
+
+TEST(Outputs, StdoutTheDiskRefusesIsAnErrorForEveryCommand) {
+  const fs::path dir = scratch("full");
+  const std::string rec = (dir / "r.haptorec").string();
+  ASSERT_EQ(run(kShort + "--record " + rec + " --out " + (dir / "first").string()).status, 0);
+  for (const std::string& cmd :
+       {std::string("device report --json"), std::string("device report"),
+        std::string("device fk --alpha 0.1,0.2,0.3 --json"), "scene check --json " + kScene,
+        std::string("touch --mesh icosphere:3 --sphere-radius 0.05 --ticks 200 --json"),
+        "replay --json " + rec, kShort + "--json --out " + (dir / "run").string(),
+        kShort + "--out " + (dir / "run_text").string(), std::string("--help")}) {
+    const Result r = hapto_test::run_stdout_to(cmd, "/dev/full");
+    EXPECT_EQ(r.status, 4) << cmd << "\n" << r.out;
+    EXPECT_NE(r.out.find("stdout"), std::string::npos) << cmd << "\n" << r.out;
+  }
+  // the run's own files are all there
+  EXPECT_NE(read_file(dir / "run" / "summary.json").find("\"physics_steps\""), std::string::npos);
+  EXPECT_TRUE(fs::exists(dir / "run" / "trace.csv"));
+}
+
+}  // namespace
