@@ -255,7 +255,7 @@ SceneDef parse_scene_text(const std::string& text, const std::string& file_name)
         if (p.t_s <= last_t) w.fail("t_s", "waypoint times must increase");
         last_t = p.t_s;
         p.position_m = w.vec3("position_m", -kLen, kLen, "m");
-        if (s.run.hand.empty()) s.run.start_at = where(w, "position_m");
+        p.at = where(w, "position_m");
         p.gripper_force_n = w.number_or("gripper_force_n", 0.0, -20.0, 20.0, "N");
         w.finish();
         s.run.hand.push_back(p);

@@ -46,19 +46,24 @@ std::size_t scene_generated_triangles(const SceneDef& def) {
 }
 
 // a simulated device's model loads, and the device starts where the scripted hand's first
-// waypoint is: it must reach it
-void check_simulated_device(const SceneDef& def) {
-  const std::string& name = def.device;
+// waypoint is: it must reach it; a later waypoint it cannot reach is a warning
+void check_simulated_device(SceneModel& scene) {
+  const std::string& name = scene.def.device;
   if (name != "sim" && name.rfind("sim:", 0) != 0) return;
   const device::DeviceModel model =
       name == "sim" ? device::default_device_model() : device::load_device_model(name.substr(4));
-  if (def.run.hand.empty()) return;
-  const Eigen::Vector3d& p = def.run.hand.front().position_m;
-  if (p.isZero()) return;  // the simulated device reads zero as its workspace centre
-  const device::IkResult ik = device::inverse_kinematics(model.geometry, p, &model.limits);
-  if (ik.status != device::KinStatus::ok) {
-    throw located(def.run.start_at, std::string("the device cannot reach the hand's start (") +
-                                        device::to_string(ik.status) + ")");
+  const std::vector<HandWaypoint>& hand = scene.def.run.hand;
+  for (std::size_t k = 0; k < hand.size(); ++k) {
+    const Eigen::Vector3d& p = hand[k].position_m;
+    if (k == 0 && p.isZero()) continue;  // the simulated device starts at its centre then
+    const device::KinStatus status =
+        device::inverse_kinematics(model.geometry, p, &model.limits).status;
+    if (status == device::KinStatus::ok) continue;
+    const std::string why = std::string(" (") + device::to_string(status) + ")";
+    if (k == 0) throw located(hand[k].at, "the device cannot reach the hand's start" + why);
+    warn(scene, hand[k].at,
+         "the device cannot reach this waypoint" + why +
+             ": the scripted hand pulls the handle against its limits");
   }
 }
 
@@ -214,7 +219,7 @@ TriangleMesh load_object_mesh(SceneModel& model, const ObjectDef& obj, SceneObje
 SceneModel compile_scene(const SceneDef& def) {
   SceneModel model;
   model.def = def;
-  check_simulated_device(def);
+  check_simulated_device(model);
   std::size_t triangles = scene_generated_triangles(def);  // then each file's, as it is imported
   HapticWorldDef wd;
   // meshes first (world indices), then primitives

@@ -103,6 +103,26 @@ TEST(SceneCheck, RefusesAHandStartTheDeviceCannotReach) {
                  "6:21: run.hand.trajectory[0].position_m: ", "cannot reach");
 }
 
+//   waypoint 0 at the organ of the default scene, waypoint 1 half a metre out
+// Expected: a warning at the unreachable waypoint, from scene check and from the run
+// (which goes on: the scripted hand only pulls the handle against its limits).
+TEST(SceneCheck, WarnsOfAWaypointTheDeviceCannotReach) {
+  const fs::path p = write_scene("far_waypoint",
+                                 "run:\n  duration_s: 0.05\n  hand:\n    trajectory:\n"
+                                 "      - { t_s: 0, position_m: [0.045, 0.0, 0.005] }\n"
+                                 "      - t_s: 1\n        position_m: [0.5, 0.0, 0.0]\n");
+  const std::string expected = p.string() +
+                               ":7:21: run.hand.trajectory[1].position_m: the device cannot reach "
+                               "this waypoint (unreachable)";
+  const Result check = run("scene check " + p.string());
+  EXPECT_EQ(check.status, 0) << check.out;
+  EXPECT_NE(check.out.find("warning: " + expected), std::string::npos) << check.out;
+  const Result r =
+      run("run " + p.string() + " --no-frames --out " + (scratch() / "far_out").string());
+  EXPECT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("warning: " + expected), std::string::npos) << r.out;
+}
+
 TEST(SceneCheck, RefusesAZeroDuration) {
   expect_refused("zero_duration", "run:\n  duration_s: 0\n",
                  "2:15: run.duration_s: ", "run.duration_s");

@@ -98,6 +98,7 @@ struct HandWaypoint {
   double t_s = 0.0;
   Eigen::Vector3d position_m = Eigen::Vector3d::Zero();  // device frame
   double gripper_force_n = 0.0;                          // finger squeeze (closing > 0) [N]
+  SourceLocation at;                                     // where its position_m was written
 };
 
 struct RunDef {
@@ -108,7 +109,6 @@ struct RunDef {
   double hand_stiffness_n_per_m = 300.0;
   double hand_damping_n_s_per_m = 8.0;
   double gripper_start_rad = 0.5;  // the scripted hand's gripper starts open
-  SourceLocation start_at;         // where the first waypoint's position_m was written
 };
 
 // the physics thread's settings
