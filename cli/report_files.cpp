@@ -1,6 +1,9 @@
 // report_files.cpp: CSV and PNG plots of the Figs. 6-8 trajectory.
 #include "cli/report_files.hpp"
 
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cerrno>
 #include <cstdio>
@@ -64,9 +67,19 @@ void plot_torques(const std::string& path, const std::string& title,
 }  // namespace
 
 void write_file_atomic(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  std::FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (f == nullptr) throw std::runtime_error(fail_message(path, std::strerror(errno)));
+  // a name of its own beside path (PATH.XXXXXX): no file already there is touched
+  std::string tmp = path + ".XXXXXX";
+  const int fd = ::mkstemp(tmp.data());
+  std::FILE* f = fd < 0 ? nullptr : ::fdopen(fd, "wb");
+  if (f == nullptr) {
+    const int err = errno;
+    if (fd >= 0) {
+      ::close(fd);
+      std::remove(tmp.c_str());
+    }
+    throw std::runtime_error(fail_message(path, std::strerror(err)));
+  }
+  (void)::fchmod(fd, 0644);
   const bool wrote = std::fwrite(text.data(), 1, text.size(), f) == text.size();
   const int saved = errno;
   const bool closed = std::fclose(f) == 0;

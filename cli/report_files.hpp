@@ -11,8 +11,9 @@
 
 namespace hapto::cli {
 
-// writes text to path through a temporary file and a rename, so a failure never leaves
-// a half-written file; throws std::runtime_error naming the path
+// writes text to path through a temporary file of its own (PATH.XXXXXX) and a rename, so
+// a failure never leaves a half-written file nor touches another; std::runtime_error
+// naming the path
 void write_file_atomic(const std::string& path, const std::string& text);
 
 // a and b are the same file however spelled ("..", symlinks, hard links); paths compared

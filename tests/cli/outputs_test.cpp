@@ -86,6 +86,7 @@ TEST(Outputs, AnOutFolderWithFilesIsRefusedUnlessForce) {
   const fs::path dir = scratch("nonempty");
   std::ofstream(dir / "trace.csv") << "the user's own trace\n";
   std::ofstream(dir / "notes.txt") << "the user's notes\n";
+  std::ofstream(dir / "summary.json.tmp") << "the user's, though named like a temporary\n";
   fs::create_directories(dir / "frames");
   std::ofstream(dir / "frames" / "frame_000099.png") << "an old frame";
   for (const std::string& cmd :
@@ -106,6 +107,7 @@ TEST(Outputs, AnOutFolderWithFilesIsRefusedUnlessForce) {
   EXPECT_FALSE(fs::exists(dir / "frames" / "frame_000099.png"));
   EXPECT_EQ(count_frames(dir / "frames"), hapto_test::json_number(r.out, "frames_rendered"));
   EXPECT_EQ(read_file(dir / "notes.txt"), "the user's notes\n");
+  EXPECT_EQ(read_file(dir / "summary.json.tmp"), "the user's, though named like a temporary\n");
 }
 
 TEST(Outputs, TheDefaultFolderIsReusedRunAfterRunWithoutMixing) {

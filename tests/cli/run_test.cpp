@@ -135,7 +135,7 @@ TEST(MainJob, SignalsStopARealTimeRunCleanlyAtRandomMoments) {
         hapto::engine::parse_scene_text(hapto::cli::embedded_default_scene_yaml(), "default.yaml"));
     const hapto::engine::ReplayResult rr =
         hapto::engine::replay(scene, r, hapto::engine::engine_def_for(scene));
-    EXPECT_EQ(rr.mismatches, 0u) << "first at tick " << rr.first_mismatch;
+    EXPECT_EQ(rr.mismatches, 0u) << "signal " << sig << ": first at tick " << rr.first_mismatch;
     // and the CLI says so too
     EXPECT_EQ(run("replay " + rec).status, 0);
   }
