@@ -86,8 +86,9 @@ void check_record_path(const std::string& rec, const std::string& out,
     }
   }
   std::error_code ec;
-  if (std::filesystem::is_directory(rec, ec))
+  if (std::filesystem::is_directory(rec, ec) || within(out, rec)) {
     throw UsageError("--record: '" + rec + "' is a folder");
+  }
   if (std::filesystem::is_regular_file(rec, ec) && !engine::is_recording_file(rec)) {
     throw UsageError("--record: '" + rec +
                      "' exists and is not a hapto recording (a recording replaces only an "

@@ -72,6 +72,12 @@ TEST(Outputs, TheRecordingNeverReplacesTheSceneOrAnotherOutput) {
       EXPECT_NE(r.out.find("--record"), std::string::npos) << r.out;
     }
   }
+  // the --out folder itself: refused before anything is created
+  const fs::path same = dir / "o_same";
+  const Result s = run(kShort + "--record " + same.string() + " --out " + same.string());
+  EXPECT_EQ(s.status, 2) << s.out;
+  EXPECT_NE(s.out.find("--record"), std::string::npos) << s.out;
+  EXPECT_FALSE(fs::exists(same));
   // a scene named like an output, inside the folder: --force does not remove it
   const fs::path o = dir / "o_scene";
   fs::create_directories(o);
