@@ -2,12 +2,10 @@
 #include "cli/scene_run.hpp"
 
 #include <optional>
-#include <stdexcept>
 
 #include <meshoptimizer.h>
 
 #include "cli/display_import.hpp"
-#include "hapto/device/model_io.hpp"
 #include "hapto/device/yaml_reader.hpp"
 #include "hapto/render/primitives.hpp"
 
@@ -238,15 +236,15 @@ device::HandDef scripted_hand(const engine::RunDef& run) {
 }
 
 SceneRun::SceneRun(const engine::SceneModel& scene) : scene_(scene) {
-  const std::string& name = scene.def.device;
-  if (name != "sim" && name.rfind("sim:", 0) != 0) {
-    throw std::runtime_error("a headless run needs the simulated device, not '" + name + "'");
+  std::optional<device::DeviceModel> model = engine::simulated_device_model(scene.def.device);
+  if (!model) {
+    const engine::SourceLocation& at = scene.def.device_at;
+    throw InputError(at.file, at.line, at.column, at.field,
+                     "a headless run needs the simulated device, not '" + scene.def.device + "'");
   }
-  device::DeviceModel model =
-      name == "sim" ? device::default_device_model() : device::load_device_model(name.substr(4));
   device::SimDef sd;
   if (!scene.def.run.hand.empty()) sd.start_position = scene.def.run.hand.front().position_m;
-  device_ = std::make_unique<device::SimDevice>(std::move(model), sd);
+  device_ = std::make_unique<device::SimDevice>(std::move(*model), sd);
   device_->open();
   device_->set_hand(scripted_hand(scene.def.run));
   engine::HapticLoopDef ld;

@@ -174,10 +174,12 @@ SceneDef parse_scene_text(const std::string& text, const std::string& file_name)
     s.walls.push_back(wall);
   }
   // the device and its workspace in the world
+  s.device_at = where(root, "device");
   if (root.has("device")) {
     MapReader d = root.child("device");
     s.device = d.text_or("name", "sim");
     check_device_name(d, s.device);
+    s.device_at = where(d, "name");
     if (d.has("workspace")) {
       MapReader ws = d.child("workspace");
       s.workspace.scale = ws.number_or("scale", 1.0, 1e-3, 1e3, "");

@@ -48,16 +48,14 @@ std::size_t scene_generated_triangles(const SceneDef& def) {
 // a simulated device's model loads, and the device starts where the scripted hand's first
 // waypoint is: it must reach it; a later waypoint it cannot reach is a warning
 void check_simulated_device(SceneModel& scene) {
-  const std::string& name = scene.def.device;
-  if (name != "sim" && name.rfind("sim:", 0) != 0) return;
-  const device::DeviceModel model =
-      name == "sim" ? device::default_device_model() : device::load_device_model(name.substr(4));
+  const std::optional<device::DeviceModel> model = simulated_device_model(scene.def.device);
+  if (!model) return;
   const std::vector<HandWaypoint>& hand = scene.def.run.hand;
   for (std::size_t k = 0; k < hand.size(); ++k) {
     const Eigen::Vector3d& p = hand[k].position_m;
     if (k == 0 && p.isZero()) continue;  // the simulated device starts at its centre then
     const device::KinStatus status =
-        device::inverse_kinematics(model.geometry, p, &model.limits).status;
+        device::inverse_kinematics(model->geometry, p, &model->limits).status;
     if (status == device::KinStatus::ok) continue;
     const std::string why = std::string(" (") + device::to_string(status) + ")";
     if (k == 0) throw located(hand[k].at, "the device cannot reach the hand's start" + why);
@@ -103,6 +101,12 @@ void warn_bodies(SceneModel& model) {
 }
 
 }  // namespace
+
+std::optional<device::DeviceModel> simulated_device_model(const std::string& device) {
+  if (device == "sim") return device::default_device_model();
+  if (device.rfind("sim:", 0) == 0) return device::load_device_model(device.substr(4));
+  return std::nullopt;
+}
 
 std::string dynamic_mesh_shape(const BodyDef& body) {
   return body.shape == "compound" ? "compound" : "convex_hull";

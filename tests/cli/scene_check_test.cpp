@@ -164,6 +164,18 @@ TEST(SceneCheck, RefusesAnUnknownDevice) {
                  "4:9: device.name: ", "serial needs a path");
 }
 
+// capture runs the simulated device only: a scene for a serial link is refused at its
+// device.name, exit 3 (it was exit 4, unlocated)
+TEST(SceneCheck, CaptureNamesTheDeviceItCannotRun) {
+  const fs::path p = write_scene("capture_serial", "device:\n  name: serial:/dev/ttyACM0\n");
+  const Result r = run("capture " + p.string() + " --frames 1 --out " +
+                       (scratch() / "capture_serial_out").string());
+  EXPECT_EQ(r.status, 3) << r.out;
+  EXPECT_NE(r.out.find(p.string() + ":2:9: device.name: a headless run needs the simulated device"),
+            std::string::npos)
+      << r.out;
+}
+
 //   o0: organ, subdivisions 9 (5,242,880 triangles)  o1: the same again
 // Expected: beyond the scene's triangle budget at o1, named with its field, refused by
 // both commands before anything is built (the red team's 4.7 GB scene was "valid").

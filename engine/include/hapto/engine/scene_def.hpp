@@ -125,6 +125,7 @@ struct SceneDef {
   std::vector<ObjectDef> objects;
   std::vector<WallDef> walls;
   std::string device = "sim";
+  SourceLocation device_at;       // where device.name was written (the file, when it was not)
   WorkspaceMap workspace;         // device frame -> world
   PassivityControlDef passivity;  // the haptic loop's passivity control (device.passivity_control)
   std::vector<CameraDef> cameras;

@@ -8,9 +8,11 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "hapto/device/model.hpp"
 #include "hapto/engine/haptic_world.hpp"
 #include "hapto/engine/mesh_import.hpp"
 #include "hapto/engine/scene_def.hpp"
@@ -37,6 +39,10 @@ TriangleMesh object_mesh(const SceneDef& scene, const ObjectDef& obj, MeshCleanR
 
 // an object's separate display mesh (display.mesh), in its mesh's units and up axis [m]
 TriangleMesh display_mesh(const SceneDef& scene, const ObjectDef& obj);
+
+// the model of the simulated device a scene names: `sim` (the default model) or
+// `sim:MODEL.yaml` (loaded); nullopt for any other device
+std::optional<device::DeviceModel> simulated_device_model(const std::string& device);
 
 // resolve an asset path under the scene's asset root; InputError when it leaves it
 std::string resolve_asset(const SceneDef& scene, const std::string& path, const SourceLocation& at);
