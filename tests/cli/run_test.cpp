@@ -126,6 +126,9 @@ TEST(MainJob, SignalsStopARealTimeRunCleanlyAtRandomMoments) {
     EXPECT_EQ(wait_for(pid, 3.0), 0) << "signal " << sig << " after " << delay << " s";
     const std::string summary = read_file(dir / "summary.json");
     EXPECT_NE(summary.find("\"stopped_by_signal\": true"), std::string::npos) << summary;
+    for (const char* f : {"trace.csv", "force.png", "position.png"}) {
+      EXPECT_TRUE(fs::exists(dir / f)) << f << " after signal " << sig;
+    }
     // the recording reads, ends with zero torque, and replays bit for bit
     const hapto::engine::Recording r = hapto::engine::read_recording(rec);
     ASSERT_GT(r.ticks.size(), 100u);
