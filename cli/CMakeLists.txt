@@ -18,6 +18,7 @@ add_library(hapto_cli STATIC
   passivity_command.cpp
   replay_command.cpp
   run_command.cpp
+  run_health.cpp
   run_trace.cpp
   scene_frames.cpp
   plot_map.cpp

@@ -148,7 +148,11 @@ int device_fk(const std::vector<std::string>& argv) {
   const Eigen::Vector3d alpha = args.vec3("--alpha", -1e3, 1e3);
   const Eigen::Vector3d theta =
       args.has("--wrist") ? args.vec3("--wrist", -1e3, 1e3) : Eigen::Vector3d::Zero();
-  const device::FkResult fk = device::forward_kinematics(model.geometry, alpha);
+  device::FkResult fk = device::forward_kinematics(model.geometry, alpha, model.limits);
+  if (fk.status == device::KinStatus::ok &&
+      !device::within_limits(theta, model.limits.wrist_min, model.limits.wrist_max)) {
+    fk.status = device::KinStatus::out_of_limits;  // the wrist beyond its stops
+  }
   const bool ok = fk.status == device::KinStatus::ok;
   const Eigen::Matrix3d J =
       ok ? device::jacobian(model.geometry, alpha, fk.p) : Eigen::Matrix3d::Zero().eval();

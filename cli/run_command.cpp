@@ -17,6 +17,7 @@
 #include "cli/args.hpp"
 #include "cli/json.hpp"
 #include "cli/report_files.hpp"
+#include "cli/run_health.hpp"
 #include "cli/run_trace.hpp"
 #include "cli/scene_frames.hpp"
 #include "cli/scene_run.hpp"
@@ -239,10 +240,8 @@ int run_run_command(const std::vector<std::string>& argv) {
   }
   const engine::HapticLoop& loop = engine.haptic();
   const engine::LoopCounters& c = loop.counters();
-  // ticks per second of device time, from the loop's own clock
-  const double device_time = loop.state().t - loop.first_tick_time();
-  const double haptic_rate =
-      device_time > 0.0 && c.ticks > 1 ? static_cast<double>(c.ticks - 1) / device_time : 0.0;
+  const RunHealth health = assess_run(loop, scene);
+  const double haptic_rate = health.haptic_rate_hz;
   Json j;
   j.begin_object();
   j.value("scene", scene_file);
@@ -257,10 +256,11 @@ int run_run_command(const std::vector<std::string>& argv) {
   j.value("tick_us_p99_9", 1e6 * loop.compute_time().quantile(0.999));
   j.value("tick_us_max", 1e6 * loop.compute_time().max());
   j.value("period_us_p99", 1e6 * loop.period().quantile(0.99));
-  j.value("missed_deadlines", static_cast<long long>(c.missed_deadlines));
-  j.value("device_faults", static_cast<long long>(c.device_faults));
-  j.value("non_finite", static_cast<long long>(c.non_finite));
-  j.value("watchdog_events", static_cast<long long>(c.watchdog_events));
+  add_fault_counters(j, c);
+  j.value("device_failed", health.device_failed);
+  j.begin_array("warnings");
+  for (const std::string& w : health.warnings) j.value(nullptr, w);
+  j.end_array();
   j.value("max_force_n", trace.max_force_n());
   j.value("energy_into_hand_j", trace.energy_into_hand_j());
   j.value("frames_rendered", frames.frames_written());
@@ -288,15 +288,20 @@ int run_run_command(const std::vector<std::string>& argv) {
   } else {
     std::printf(
         "hapto run: %s on %s (%s), %.2f s: %llu ticks at %.0f Hz, tick p50 %.1f us "
-        "p99 %.1f us max %.1f us; %llu missed deadlines, %llu watchdog events; max force "
+        "p99 %.1f us max %.1f us; %llu missed deadlines, %llu watchdog events, faults: %llu "
+        "device, %llu kinematic, %llu joint limit, %llu non-finite, %llu runaway; max force "
         "%.2f N; %d frames, %llu physics steps -> %s\n",
         scene_file.c_str(), device_name.c_str(), realtime ? "real time" : "virtual time",
         realtime ? ran : duration, static_cast<unsigned long long>(c.ticks), haptic_rate,
         1e6 * loop.compute_time().quantile(0.5), 1e6 * loop.compute_time().quantile(0.99),
         1e6 * loop.compute_time().max(), static_cast<unsigned long long>(c.missed_deadlines),
-        static_cast<unsigned long long>(c.watchdog_events), trace.max_force_n(),
-        frames.frames_written(), static_cast<unsigned long long>(engine.counters().physics_steps),
-        out.c_str());
+        static_cast<unsigned long long>(c.watchdog_events),
+        static_cast<unsigned long long>(c.device_faults),
+        static_cast<unsigned long long>(c.kinematic_faults),
+        static_cast<unsigned long long>(c.joint_limit_faults),
+        static_cast<unsigned long long>(c.non_finite), static_cast<unsigned long long>(c.runaway),
+        trace.max_force_n(), frames.frames_written(),
+        static_cast<unsigned long long>(engine.counters().physics_steps), out.c_str());
   }
   for (const std::string* e :
        {static_cast<const std::string*>(&files_error),
@@ -305,7 +310,10 @@ int run_run_command(const std::vector<std::string>& argv) {
   }
   if (frames.error()) std::fprintf(stderr, "hapto run: %s\n", frames.error()->c_str());
   std::fflush(stdout);  // while SIGPIPE still stops cleanly; main reports a failed write
-  return files_error.empty() && summary_error.empty() ? 0 : 4;
+  for (const std::string& w : health.warnings)
+    std::fprintf(stderr, "hapto run: warning: %s\n", w.c_str());
+  if (!files_error.empty() || !summary_error.empty()) return 4;
+  return health.device_failed ? 1 : 0;  // a run the device did not serve is no good run
 }
 
 }  // namespace hapto::cli

@@ -25,6 +25,7 @@ hapto_test(device_tests
 hapto_test(cli_tests
   cli/plot_test.cpp
   cli/cli_test.cpp
+  cli/device_faults_test.cpp
   cli/flags_test.cpp
   cli/outputs_test.cpp
   cli/run_test.cpp

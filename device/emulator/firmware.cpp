@@ -22,6 +22,12 @@ Firmware::Firmware(device::DeviceModel model, FirmwareDef def)
       scale_(link_scale(sim_.model())),
       rng_(def_.seed) {
   sim_.open();
+  if (def_.hand_n_per_m > 0.0) {
+    device::HandDef hand;
+    hand.active = true;
+    hand.stiffness_n_per_m = def_.hand_n_per_m;
+    sim_.set_hand(hand);  // no target: it holds the grasp point
+  }
   // the encoders at power-up
   device::JointSample s;
   sim_.read(s);

@@ -19,13 +19,15 @@ namespace hapto::emulator {
 namespace protocol = device::protocol;
 
 struct FirmwareDef {
-  int watchdog_ms = 10;      // zero torque after this long without a valid command
-  int corrupt_every = 0;     // flip one payload bit of every Nth state frame; 0: never
-  int drop_every = 0;        // leave out every Nth state frame; 0: never
-  long stall_after_ms = -1;  // from this device time on [ms] ...
-  long stall_ms = 0;         // ... send no state frame for this long
-  std::uint64_t seed = 1;    // picks the flipped bits
-  device::SimDef sim;        // the plant; virtual_time is forced on
+  int watchdog_ms = 10;       // zero torque after this long without a valid command
+  int corrupt_every = 0;      // flip one payload bit of every Nth state frame; 0: never
+  int drop_every = 0;         // leave out every Nth state frame; 0: never
+  long stall_after_ms = -1;   // from this device time on [ms] ...
+  long stall_ms = 0;          // ... send no state frame for this long
+  std::uint64_t seed = 1;     // picks the flipped bits
+  double hand_n_per_m = 0.0;  // an operator's hand holds the handle where it starts, this
+                              // stiff [N/m]; 0: nobody holds it
+  device::SimDef sim;         // the plant; virtual_time is forced on
 };
 
 // what happened to the outgoing state frames

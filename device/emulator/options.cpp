@@ -55,6 +55,8 @@ const char* usage() {
          "  --stall-after-ms T    at device time T ms ...\n"
          "  --stall-ms D          ... send no state frames for D ms\n"
          "  --close-after-ms T    close the pty and exit at device time T ms\n"
+         "  --hand K              an operator's hand holds the handle where it starts,\n"
+         "                        K N/m stiff (default: nobody holds it)\n"
          "  --seed N              which bits --corrupt-every flips (1)\n"
          "  --help                this text\n"
          "\n"
@@ -90,6 +92,8 @@ Options parse_options(int argc, const char* const* argv) {
       o.firmware.stall_ms = integer(flag, v, 0, kDay);
     } else if (flag == "--close-after-ms") {
       o.close_after_ms = integer(flag, v, 0, kDay);
+    } else if (flag == "--hand") {
+      o.firmware.hand_n_per_m = number(flag, v, 1.0, 1e5);
     } else if (flag == "--seed") {
       o.firmware.seed = static_cast<std::uint64_t>(integer(flag, v, 0, 0x7FFFFFFF));
     } else {

@@ -78,6 +78,26 @@ FkResult forward_kinematics(const DeltaGeometry& g, const Eigen::Vector3d& alpha
   return out;
 }
 
+bool within_limits(const Eigen::Vector3d& value, const Eigen::Vector3d& min,
+                   const Eigen::Vector3d& max, double margin) noexcept {
+  // written so that NaN is outside
+  for (int i = 0; i < 3; ++i) {
+    if (!(value[i] >= min[i] - margin && value[i] <= max[i] + margin)) return false;
+  }
+  return true;
+}
+
+FkResult forward_kinematics(const DeltaGeometry& g, const Eigen::Vector3d& alpha,
+                            const JointLimits& limits) {
+  if (alpha.allFinite() && !within_limits(alpha, Eigen::Vector3d::Constant(limits.alpha_min),
+                                          Eigen::Vector3d::Constant(limits.alpha_max))) {
+    FkResult out;
+    out.status = KinStatus::out_of_limits;
+    return out;
+  }
+  return forward_kinematics(g, alpha);
+}
+
 IkResult inverse_kinematics(const DeltaGeometry& g, const Eigen::Vector3d& p,
                             const JointLimits* limits) {
   IkResult out;

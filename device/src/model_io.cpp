@@ -17,6 +17,10 @@ constexpr double kLenMin = 1e-3, kLenMax = 2.0;       // [m]
 constexpr double kMassMax = 50.0;                     // [kg]
 constexpr double kInertiaMax = 10.0;                  // [kg m^2]
 constexpr double kAngleMax = 2.0 * 3.14159265358979;  // [rad]
+// the rotor inertia reflected to a joint (rotor x ratio^2) below which the simulated
+// plant's capstan cable (800 N m/rad) resonates beyond 2.8 rad per 0.1 ms integrator
+// step, RK4's stability limit, with a margin of 2 (delta7: 1.6e-4) [kg m^2]
+constexpr double kMinReflectedRotorInertia = 2e-6;
 
 LinkBody read_body(MapReader m) {
   LinkBody b;
@@ -77,6 +81,18 @@ void read_drive(MapReader m, DriveTrain& d) {
   d.current_peak = m.number("current_peak_a", 1e-3, 500.0, "A");
   if (d.current_peak < d.current_nominal) m.fail("current_peak_a", "below current_nominal_a");
   d.rotor_inertia = m.number("rotor_inertia_kg_m2", 0.0, 1.0, "kg m^2");
+  // the rotor as the joint feels it sits on the capstan cable: without inertia (or with
+  // next to none) the simulated plant cannot integrate it, and no real motor is so light
+  const double reflected = d.rotor_inertia * d.capstan_ratio * d.capstan_ratio;
+  if (!(reflected >= kMinReflectedRotorInertia)) {
+    std::ostringstream os;
+    os << d.rotor_inertia << " kg m^2 reflects " << reflected
+       << " kg m^2 to the joint through capstan_ratio " << d.capstan_ratio << ": at least "
+       << kMinReflectedRotorInertia
+       << " kg m^2 is needed (a motor's rotor; the simulated plant's cable and rotor would "
+          "resonate faster than its 10 kHz integrator resolves)";
+    m.fail("rotor_inertia_kg_m2", os.str());
+  }
   d.encoder_counts_per_rev = m.integer("encoder_counts_per_rev", 4, 1 << 24);
   MapReader gr = m.child("gripper");
   d.gripper_ratio = gr.number("ratio", 1.0, 1000.0, "");

@@ -37,8 +37,13 @@ HapticLoop::HapticLoop(device::Device& device, const HapticWorld& world, HapticL
   if (!(def_.workspace.scale > 0.0)) {
     throw std::invalid_argument("HapticLoopDef.workspace.scale must be positive");
   }
+  if (!(def_.max_joint_rate_rad_per_s > 0.0)) {
+    throw std::invalid_argument("HapticLoopDef.max_joint_rate_rad_per_s must be positive");
+  }
   check(def_.passivity);
   pc_.def = def_.passivity;
+  inside_.assign(static_cast<std::size_t>(world_.object_count()), 0);
+  started_inside_ = inside_;
   // a device on virtual time says so by accepting a zero advance; its runs must be
   // repeatable, so wall-clock checks (the compute budget) do not apply to it
   virtual_time_ = device_.advance(0.0);
@@ -56,21 +61,22 @@ void HapticLoop::tick() noexcept {
   std::uint32_t flags = next_flags_ | (ramp_down ? kRecordRampDown : 0u);
   next_flags_ = 0;
 
-  // read: a failed read or a fault bit means zero torque this tick
+  // read: a failed read, a fault bit, or angles and rates no hand gives mean zero
+  // torque this tick
   const bool read_ok = device_.read(sample_);
-  const bool fault =
-      !read_ok || (sample_.status & (device::kStatusLinkFault | device::kStatusWatchdog));
   device::JointCommand cmd;
-  bool write_zero = fault;
-  if (fault) ++counters_.device_faults;
-  if (t_start_ < 0.0 && read_ok) t_start_ = sample_.t;
+  bool write_zero = sample_faulted(read_ok);
 
   // kinematics in the device frame, then the world
   Eigen::Vector3d p_D = Eigen::Vector3d::Zero(), v_D = Eigen::Vector3d::Zero();
   Eigen::Matrix3d J = Eigen::Matrix3d::Zero();
   if (!write_zero) {
-    const device::FkResult fk = device::forward_kinematics(model.geometry, sample_.alpha);
-    if (fk.status != device::KinStatus::ok && fk.status != device::KinStatus::singular) {
+    const device::FkResult fk =
+        device::forward_kinematics(model.geometry, sample_.alpha, model.limits);
+    if (fk.status == device::KinStatus::out_of_limits) {
+      ++counters_.joint_limit_faults;
+      write_zero = true;
+    } else if (fk.status != device::KinStatus::ok && fk.status != device::KinStatus::singular) {
       ++counters_.kinematic_faults;
       write_zero = true;
     } else {
@@ -93,10 +99,8 @@ void HapticLoop::tick() noexcept {
   CouplingForce coupling;
   double scale = 0.0;
   if (!write_zero) {
-    if (!proxy_placed_) {
-      proxy_.position = p_W;  // the hand starts in free space
-      proxy_placed_ = true;
-    }
+    if (!proxy_placed_) place_proxy(p_W);
+    if (inside_count_ > 0) release_objects_left(p_W);
     proxy_step(world_, def_.proxy, p_W, proxy_);
     // damping acts on the velocity relative to the surface touched
     const int touched = proxy_.plane_count > 0 ? proxy_.planes[0].object : -1;
@@ -118,18 +122,21 @@ void HapticLoop::tick() noexcept {
       F_W = F_pc;
     }
     F_D = map.rotation.transpose() * F_W;
-    // fade in after start (and out when a stop is asked for), then clip
-    double ramp = def_.force_ramp_s > 0.0
-                      ? std::clamp((sample_.t - t_start_) / def_.force_ramp_s, 0.0, 1.0)
-                      : 1.0;
-    ramp = std::min(ramp, ramp_down_factor(ramp_down));
-    scale = ramp;
-    F_D *= ramp;
-    const double f = F_D.norm();
-    if (f > def_.max_force_n) {
-      scale *= def_.max_force_n / f;
-      F_D *= def_.max_force_n / f;
+    // fade in after start and after a fault kept the force off for longer than a late
+    // frame or two (and out when a stop is asked for), then clip
+    if (ramp_start_ < 0.0) ramp_start_ = sample_.t;
+    if (last_force_t_ >= 0.0 && sample_.t - last_force_t_ > def_.fade_in_after_off_s) {
+      ramp_start_ = sample_.t;
     }
+    const double fade_in = def_.force_ramp_s > 0.0
+                               ? std::clamp((sample_.t - ramp_start_) / def_.force_ramp_s, 0.0, 1.0)
+                               : 1.0;
+    // (the clip before the ramp: however deep the hand is, the force rises no faster than
+    // max_force_n per force_ramp_s)
+    const double f = F_D.norm();
+    const double clip = f > def_.max_force_n ? def_.max_force_n / f : 1.0;
+    scale = clip * std::min(fade_in, ramp_down_factor(ramp_down));
+    F_D *= scale;
     // runaway: the handle moving faster than any hand does
     if (v_D.norm() > def_.max_speed_m_per_s) {
       ++counters_.runaway;
@@ -144,6 +151,8 @@ void HapticLoop::tick() noexcept {
   inbox_.read(input_);
   if (!write_zero) {
     cmd.tau = J.transpose() * F_D;
+    // (at once, at start and after a fault alike: it carries the device's own weight, and
+    // fading it in would let a device on a flaky link sag out of its workspace)
     if (def_.gravity_compensation) cmd.tau += gravity_.torque(sample_.alpha, J);
     // a stop fades gravity compensation out too: after it the device is limp
     if (ramp_down) {
@@ -166,6 +175,7 @@ void HapticLoop::tick() noexcept {
     if (ramp_down) ramped_down_.store(true);
   } else {
     device_.write(cmd);
+    last_force_t_ = sample_.t;
   }
 
   // the bodies get the reaction of exactly what the hand was sent
@@ -212,6 +222,67 @@ void HapticLoop::tick() noexcept {
     r.poses_step = bodies_.poses_step();
     r.flags = flags;
     recorder_->push_tick(r);
+  }
+}
+
+bool HapticLoop::sample_faulted(bool read_ok) noexcept {
+  if (!read_ok || (sample_.status & (device::kStatusLinkFault | device::kStatusWatchdog))) {
+    ++counters_.device_faults;
+    return true;
+  }
+  ++counters_.served_ticks;
+  if (t_start_ < 0.0) t_start_ = sample_.t;
+  t_last_served_ = sample_.t;
+  // the delta's angles are checked by forward kinematics; the wrist, the gripper and every
+  // rate here (written so that NaN fails)
+  const device::JointLimits& lim = device_.model().limits;
+  const double m = device::kJointLimitMarginRad;
+  const bool angles_ok = device::within_limits(sample_.wrist, lim.wrist_min, lim.wrist_max) &&
+                         sample_.gripper >= lim.gripper_min - m &&
+                         sample_.gripper <= lim.gripper_max + m;
+  const double w = def_.max_joint_rate_rad_per_s;
+  const bool rates_ok = sample_.alpha_dot.cwiseAbs().maxCoeff() <= w &&
+                        sample_.wrist_dot.cwiseAbs().maxCoeff() <= w &&
+                        std::abs(sample_.gripper_dot) <= w;
+  if (angles_ok && rates_ok) return false;
+  ++counters_.joint_limit_faults;
+  return true;
+}
+
+void HapticLoop::place_proxy(const Eigen::Vector3d& p_W) noexcept {
+  proxy_ = ProxyState{};
+  proxy_.position = p_W;
+  proxy_placed_ = true;
+  // a hand inside an object would meet its surface from within and be pulled back in:
+  // that object is not felt until the hand is out of it
+  for (int o = 0; o < world_.object_count(); ++o) {
+    const auto i = static_cast<std::size_t>(o);
+    if (inside_[i] || !world_.enabled(o) || !world_.contains(o, p_W)) continue;
+    inside_[i] = 1;
+    ++inside_count_;
+    if (!started_inside_[i]) ++counters_.started_inside;
+    started_inside_[i] = 1;
+    world_.set_enabled(o, false);
+  }
+}
+
+void HapticLoop::release_objects_left(const Eigen::Vector3d& p_W) noexcept {
+  for (int o = 0; o < world_.object_count(); ++o) {
+    const auto i = static_cast<std::size_t>(o);
+    if (!inside_[i]) continue;
+    if (world_.contains(o, p_W)) {
+      world_.set_enabled(o, false);  // (a released grasp may have turned it on)
+      continue;
+    }
+    inside_[i] = 0;
+    --inside_count_;
+    world_.set_enabled(o, true);
+    // a free proxy was last at the hand, maybe still inside: it starts again at the hand,
+    // outside, so its first move does not meet the surface from within
+    if (proxy_.plane_count == 0) {
+      proxy_ = ProxyState{};
+      proxy_.position = p_W;
+    }
   }
 }
 

@@ -42,6 +42,7 @@ HapticWorld::HapticWorld(HapticWorldDef def) : def_(std::move(def)) {
       lo = lo.cwiseMin(v.cast<double>());
       hi = hi.cwiseMax(v.cast<double>());
     }
+    mesh_reach_.push_back(4.0 * (hi - lo).norm() + 1e-3);
     BroadphaseObject b;
     b.index = static_cast<int>(i);
     b.X_WB = def_.meshes[i].X_WM * Eigen::Translation3d(0.5 * (lo + hi));
@@ -127,6 +128,25 @@ const Material& HapticWorld::material(int object) const noexcept {
   const auto n_mesh = static_cast<int>(def_.meshes.size());
   if (object < n_mesh) return def_.meshes[static_cast<std::size_t>(object)].material;
   return def_.primitives[static_cast<std::size_t>(object - n_mesh)].material;
+}
+
+bool HapticWorld::contains(int object, const Eigen::Vector3d& p_W) const noexcept {
+  if (object < 0 || object >= object_count() || !p_W.allFinite()) return false;
+  const std::size_t n_mesh = def_.meshes.size();
+  const auto i = static_cast<std::size_t>(object);
+  if (i >= n_mesh)
+    return closest_on_primitive(def_.primitives[i - n_mesh], p_W).signed_distance < 0.0;
+  // from inside a closed mesh every ray leaves through the back of a face
+  const MeshObjectDef& m = def_.meshes[i];
+  const Eigen::Vector3d p_M = X_MW_[i] * p_W;
+  const double reach = mesh_reach_[i];
+  for (int axis = 0; axis < 6; ++axis) {
+    Eigen::Vector3d d = Eigen::Vector3d::Zero();
+    d[axis / 2] = axis % 2 == 0 ? reach : -reach;
+    const RayHit h = m.bvh->cast(p_M, p_M + d);
+    if (!h.hit || !(h.normal.dot(d) > 0.0)) return false;
+  }
+  return true;
 }
 
 void HapticWorld::cast_mesh(std::size_t i, const Eigen::Vector3d& a, const Eigen::Vector3d& b,

@@ -9,7 +9,13 @@
 // frames are dropped by the decoder, nothing non-finite reaches the torques, and the
 // loop keeps running. And the user's path: `hapto run --device serial:PATH` on the
 // emulator runs the scene in real time.
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -98,7 +104,10 @@ TEST(EngineLink, HaptoRunDrivesTheEmulatorOverTheSerialLink) {
   ASSERT_EQ(r.status, 0) << r.out;
   EXPECT_NE(r.out.find("\"mode\": \"realtime\""), std::string::npos) << r.out;
   EXPECT_GT(hapto_test::json_number(r.out, "ticks"), 600.0);  // of ~1000: sanitizer margin
-  EXPECT_NEAR(hapto_test::json_number(r.out, "haptic_rate_hz"), 1000.0, 50.0);
+  // the rate counts the ticks the device served: a late frame is a tick not served
+  const double served =
+      hapto_test::json_number(r.out, "served_ticks") / hapto_test::json_number(r.out, "ticks");
+  EXPECT_NEAR(hapto_test::json_number(r.out, "haptic_rate_hz"), 1000.0 * served, 50.0);
   // a state frame the emulator sends late (its own tick stalled on this shared machine) is
   // a failed read on the host: zero torque that tick, counted. 0-4 % of the ticks here
   // under a parallel ctest beside other real-time tests; most ticks must have read
@@ -106,6 +115,49 @@ TEST(EngineLink, HaptoRunDrivesTheEmulatorOverTheSerialLink) {
             0.25 * hapto_test::json_number(r.out, "ticks"));
   EXPECT_EQ(hapto_test::json_number(r.out, "non_finite"), 0.0);
   EXPECT_TRUE(std::filesystem::exists(out / "summary.json"));
+  std::filesystem::remove_all(out);
+}
+
+// the largest rise of the force from one tick of trace.csv to the next beyond what the
+// fade-in allows over the device time between them (rate_n_per_s) [N]
+double largest_rise_beyond(const std::filesystem::path& trace_csv, double rate_n_per_s) {
+  std::ifstream in(trace_csv);
+  std::string line;
+  std::getline(in, line);  // the header: t_s, tool (3), proxy (3), force (3), ...
+  double worst = 0.0, t_prev = -1.0, f_prev = 0.0;
+  while (std::getline(in, line)) {
+    std::vector<double> v;
+    std::stringstream row(line);
+    for (std::string cell; std::getline(row, cell, ',');) v.push_back(std::stod(cell));
+    if (v.size() < 10) continue;
+    const double t = v[0], f = std::sqrt(v[7] * v[7] + v[8] * v[8] + v[9] * v[9]);
+    if (t_prev >= 0.0)
+      worst = std::max(worst, f - f_prev - rate_n_per_s * std::max(0.0, t - t_prev));
+    t_prev = t;
+    f_prev = f;
+  }
+  return worst;
+}
+
+//   hapto run scenes/wall.yaml --device serial:PTY  <== pty ==>  hapto-emulator
+//                                                    --stall-after-ms 200 --stall-ms 600
+// An emulated hand (300 N/m) holds the handle where it starts, 1.5 cm above the floor.
+// Expected properties: during the stall every read fails (zero torque, counted) and the
+// limp handle sinks under the hand into the floor; when frames resume the force fades
+// back in as at start: no rise between two ticks beyond max_force_n per force_ramp_s
+// (20 N per 0.5 s) of the device time between them. (Before, it jumped 0 -> 20 N in one tick.)
+TEST(EngineLink, HaptoRunDrivesTheEmulatorThroughAStallAndTheForceFadesBackIn) {
+  Emulator emu(
+      {"--watchdog-ms", "1000", "--hand", "300", "--stall-after-ms", "200", "--stall-ms", "600"});
+  const std::filesystem::path out =
+      std::filesystem::temp_directory_path() / ("hapto_run_stall_" + std::to_string(getpid()));
+  const hapto_test::Result r =
+      hapto_test::run("run " HAPTO_SOURCE_DIR "/scenes/wall.yaml --device serial:" + emu.path() +
+                      " --duration 2 --no-frames --json --out " + out.string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  ASSERT_GT(hapto_test::json_number(r.out, "device_faults"), 300.0) << r.out;  // the stall
+  EXPECT_GT(hapto_test::json_number(r.out, "max_force_n"), 3.0) << r.out;      // it came back
+  EXPECT_LT(largest_rise_beyond(out / "trace.csv", 20.0 / 0.5), 0.5) << r.out;
   std::filesystem::remove_all(out);
 }
 

@@ -120,5 +120,17 @@ TEST(ModelIo, MissingFileNamesThePath) {
 
 TEST(ModelIo, TopLevelMustBeAMap) { EXPECT_EQ(error_of("- 1\n- 2\n").line(), 1); }
 
+// a rotor without inertia broke every tick of the simulated plant (a zero-torque
+// kinematic fault, and a run that said nothing): it is refused where it is written
+TEST(ModelIo, ARotorWithoutInertiaIsRefusedWithItsLineAndField) {
+  for (const char* v : {"0", "1.0e-9"}) {
+    const InputError e = error_of(
+        replaced("rotor_inertia_kg_m2: 1.08e-6", std::string("rotor_inertia_kg_m2: ") + v));
+    EXPECT_EQ(e.line(), line_of("rotor_inertia_kg_m2: 1.08e-6")) << v;
+    EXPECT_EQ(e.field(), "drive.rotor_inertia_kg_m2") << v;
+    EXPECT_NE(std::string(e.what()).find("at least"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace hapto::device

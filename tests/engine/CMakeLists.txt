@@ -4,7 +4,8 @@ hapto_test(engine_tests
   haptic_loop_test.cpp
   touch_test.cpp
   scene_test.cpp
-  broadphase_test.cpp)
+  broadphase_test.cpp
+  device_safety_test.cpp)
 target_link_libraries(engine_tests PRIVATE hapto::engine)
 
 # the dual-rate engine: Bullet beside the haptic loop, recording and replay

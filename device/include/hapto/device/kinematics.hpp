@@ -89,6 +89,20 @@ bool forward_kinematics_t(const DeltaGeometry& g, const Vec3<T>& alpha, Vec3<T>&
 // the sphere centres (within rel_tol of l)
 FkResult forward_kinematics(const DeltaGeometry& g, const Eigen::Vector3d& alpha);
 
+// how far past a joint limit a measured angle may read before it is a fault: the
+// mechanical stops give a little, and the encoders count it [rad]
+inline constexpr double kJointLimitMarginRad = 0.05;
+
+// true when every angle lies within [min - margin, max + margin]
+bool within_limits(const Eigen::Vector3d& value, const Eigen::Vector3d& min,
+                   const Eigen::Vector3d& max, double margin = kJointLimitMarginRad) noexcept;
+
+// forward kinematics of measured angles: out_of_limits for a joint angle beyond the
+// model's limits (with kJointLimitMarginRad), which no mechanism in one piece reads; an
+// angle 2 pi beyond its stop would otherwise give the same, plausible, pose
+FkResult forward_kinematics(const DeltaGeometry& g, const Eigen::Vector3d& alpha,
+                            const JointLimits& limits);
+
 // inverse kinematics of each chain; the elbow-out branch. Checks joint limits when
 // limits is given.
 IkResult inverse_kinematics(const DeltaGeometry& g, const Eigen::Vector3d& p,

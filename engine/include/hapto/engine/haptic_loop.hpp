@@ -40,15 +40,22 @@ struct HapticLoopDef {
   WorkspaceMap workspace;
   ProxyDef proxy;
   bool gravity_compensation = true;
-  double force_ramp_s = 0.5;          // forces fade in over this after start [s]
+  double force_ramp_s = 0.5;          // forces fade in over this after start, and again
+                                      // after a fault kept them off [s]
+  double fade_in_after_off_s = 0.01;  // off longer than this (a stall, a watchdog hold,
+                                      // not one late frame): fade in again [s]
   double force_ramp_down_s = 0.2;     // and out over this when a stop is asked for [s]
   double max_force_n = 20.0;          // clipped before the torques [N]
   int watchdog_missed_deadlines = 5;  // consecutive misses that turn force off
   double compute_budget_s = 0.8e-3;   // a tick computing longer turns force off [s]
                                       // (real time only: virtual-time runs stay repeatable)
   double max_speed_m_per_s = 3.0;     // runaway handle speed that turns force off
-  double watchdog_hold_s = 0.2;       // force stays off this long after an event [s]
-  double gripper_lever_m = 0.02;      // finger force -> gripper sector torque [m]
+  // joint rates beyond this are no hand's, nor any motor's (the delta7's motors would turn
+  // at 57,000 rpm): a fault, like an angle beyond the joint limits; a fast hand is the
+  // runaway check's
+  double max_joint_rate_rad_per_s = 500.0;
+  double watchdog_hold_s = 0.2;   // force stays off this long after an event [s]
+  double gripper_lever_m = 0.02;  // finger force -> gripper sector torque [m]
   // real-time thread settings, each tried and reported
   bool sched_fifo = true;
   int fifo_priority = 80;
@@ -92,10 +99,13 @@ struct LoopCounters {
   std::uint64_t missed_deadlines = 0;
   std::uint64_t watchdog_events = 0;  // force turned off by the watchdog
   std::uint64_t budget_overruns = 0;
-  std::uint64_t non_finite = 0;     // NaN/Inf anywhere in the tick
-  std::uint64_t runaway = 0;        // speed limit events
-  std::uint64_t device_faults = 0;  // read failed or a fault bit
-  std::uint64_t kinematic_faults = 0;
+  std::uint64_t non_finite = 0;          // NaN/Inf anywhere in the tick
+  std::uint64_t runaway = 0;             // speed limit events
+  std::uint64_t device_faults = 0;       // read failed or a fault bit
+  std::uint64_t kinematic_faults = 0;    // forward kinematics failed (no pose)
+  std::uint64_t joint_limit_faults = 0;  // an angle beyond its limits or a rate beyond a hand's
+  std::uint64_t served_ticks = 0;        // ticks whose read gave a valid sample
+  std::uint64_t started_inside = 0;      // objects the hand was inside when the proxy was placed
 };
 
 // what the real-time set-up achieved ("ok" or the reason)
@@ -128,6 +138,19 @@ class HapticLoop {
   const DurationHistogram& compute_time() const noexcept { return compute_; }
   const DurationHistogram& period() const noexcept { return period_; }
   const HapticState& state() const noexcept { return state_; }
+  // device time spanned by the ticks whose read was valid (the device time served) [s]
+  double served_device_time() const noexcept {
+    return t_start_ >= 0.0 ? t_last_served_ - t_start_ : 0.0;
+  }
+  // per object: the hand was inside it when the proxy was placed (its force stayed off
+  // until the hand came out), for the run's warnings
+  bool started_inside(int object) const noexcept {
+    return object >= 0 && object < static_cast<int>(started_inside_.size()) &&
+           started_inside_[static_cast<std::size_t>(object)] != 0;
+  }
+  // place the proxy at the hand again on the next tick (a reset, or a changed world): an
+  // object the hand is then inside is not felt until the hand leaves it
+  void reset_proxy() noexcept { proxy_placed_ = false; }
   // the device time of the latest tick, safe to read from any thread while it runs [s]
   double device_time_now() const noexcept { return t_now_.load(std::memory_order_relaxed); }
   // device time of the first tick (-1 before it) [s]
@@ -154,6 +177,13 @@ class HapticLoop {
   void run() noexcept;
   void setup_realtime();
   double ramp_down_factor(bool requested) noexcept;  // 1 .. 0 over force_ramp_down_s
+  // the faults of a sample before any force: a failed read, a fault bit, angles or rates
+  // beyond the limits; counts them and returns true when the tick must send zero
+  bool sample_faulted(bool read_ok) noexcept;
+  // the proxy at the hand, with every object the hand is inside turned off
+  void place_proxy(const Eigen::Vector3d& p_W) noexcept;
+  // turns an object the hand started inside back on once the hand is out of it
+  void release_objects_left(const Eigen::Vector3d& p_W) noexcept;
 
   device::Device& device_;
   HapticWorld world_;
@@ -173,7 +203,13 @@ class HapticLoop {
   TripleBuffer<HapticState> mailbox_;
   TripleBuffer<HapticInput> inbox_;
   HapticInput input_;
-  double t_start_ = -1.0;  // device time of the first tick [s]
+  double t_start_ = -1.0;             // device time of the first tick [s]
+  double t_last_served_ = -1.0;       // device time of the latest valid sample [s]
+  double ramp_start_ = -1.0;          // device time the force last began to fade in [s]
+  double last_force_t_ = -1.0;        // device time of the last tick that sent torque [s]
+  std::vector<char> inside_;          // per object: the hand is inside, its force is off
+  std::vector<char> started_inside_;  // per object: inside_ was ever set
+  int inside_count_ = 0;              // objects in inside_
   double last_tick_wall_ = -1.0;
   double disabled_until_ = -1.0;  // watchdog hold [device time]
   int consecutive_misses_ = 0;

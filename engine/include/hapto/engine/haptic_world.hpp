@@ -68,6 +68,10 @@ class HapticWorld {
   WorldClosest closest(const Eigen::Vector3d& p, double radius) const noexcept;
   WorldClosest closest_object(int object, const Eigen::Vector3d& p, double radius) const noexcept;
   const Material& material(int object) const noexcept;
+  // true when p_W lies inside the object's solid (enabled or not): a primitive's signed
+  // distance below zero; for a mesh, the first face met along each of the six axis
+  // directions is met from behind, so only closed (or closed-enough) meshes have an inside
+  bool contains(int object, const Eigen::Vector3d& p_W) const noexcept;
   // true when p lies over the mesh triangle (its projection inside it); false for
   // primitives, whose surfaces curve away from any tangent plane
   bool over_triangle(int object, std::uint32_t triangle, const Eigen::Vector3d& p_W) const noexcept;
@@ -111,9 +115,10 @@ class HapticWorld {
                   int& count) const noexcept;
 
   HapticWorldDef def_;
-  std::vector<Eigen::Isometry3d> X_MW_;                // per mesh: the inverse of its pose (cached)
-  std::vector<char> enabled_;                          // per object
-  std::vector<char> movable_;                          // per object: set_movable() was called
+  std::vector<Eigen::Isometry3d> X_MW_;  // per mesh: the inverse of its pose (cached)
+  std::vector<double> mesh_reach_;       // per mesh: a ray this long leaves it from anywhere [m]
+  std::vector<char> enabled_;            // per object
+  std::vector<char> movable_;            // per object: set_movable() was called
   std::shared_ptr<const WorldBroadphase> broadphase_;  // static objects (null: off)
   std::vector<char> culled_;                           // per object: found through the broadphase
   // tested by every query (planes, moving objects), in index order; its capacity (every
