@@ -61,7 +61,7 @@ int run_capture_command(const std::vector<std::string>& argv) {
   const render::RenderModel model(render_model_for(scene));
   const int camera = args.has("--camera") ? camera_of(model, args.text("--camera")) : 0;
   const std::string out = prepare_out_dir(args, "hapto-out/capture", {"frame_*.png", "frames.mp4"},
-                                          {args.positional()[0]})
+                                          scene_inputs(scene, true))
                               .string();
 
   // EGL, the renderer, readback through PBOs, PNG encoding on its own thread

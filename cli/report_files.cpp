@@ -147,6 +147,19 @@ std::filesystem::path prepare_out_dir(const Args& args, const std::string& fallb
   return dir;
 }
 
+std::vector<std::string> scene_inputs(const engine::SceneModel& scene, bool from_file) {
+  std::vector<std::string> in;
+  if (from_file) in.push_back(scene.def.file);
+  for (const engine::ObjectDef& o : scene.def.objects) {
+    for (const auto& [file, at] : {std::pair{&o.mesh, &o.mesh_at},
+                                   {&o.display.mesh, &o.display.mesh_at},
+                                   {&o.display.texture, &o.display.texture_at}}) {
+      if (!file->empty()) in.push_back(engine::resolve_asset(scene.def, *file, *at));
+    }
+  }
+  return in;
+}
+
 void write_device_report_files(const std::string& dir, const device::DeviceModel& model,
                                const device::DeviceReport& rep) {
   std::error_code ec;

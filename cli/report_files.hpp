@@ -8,6 +8,7 @@
 #include "cli/args.hpp"
 #include "hapto/device/model.hpp"
 #include "hapto/device/report.hpp"
+#include "hapto/engine/scene_model.hpp"
 
 namespace hapto::cli {
 
@@ -35,6 +36,10 @@ inline const FlagSpec kForceFlag{"--force", "",
 std::filesystem::path prepare_out_dir(const Args& args, const std::string& fallback,
                                       const std::vector<std::string>& own,
                                       const std::vector<std::string>& inputs = {});
+
+// the files a scene was read from: the scene file (when there is one) and its meshes and
+// textures, as inputs for prepare_out_dir
+std::vector<std::string> scene_inputs(const engine::SceneModel& scene, bool from_file);
 
 // trajectory.csv, fig6_reference_torques.png, fig7_point_mass_torques.png,
 // fig8_torque_error.png and report.json in dir (created if missing)

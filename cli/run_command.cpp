@@ -59,11 +59,10 @@ struct SignalGuard {
 const std::vector<std::string> kRunOutputs = {"summary.json", "trace.csv", "force.png",
                                               "position.png", "frames"};
 
-// the files a run reads: the scene, the device model, the serial port
-std::vector<std::string> run_inputs(const std::string& scene_file, bool have_scene,
+// the files a run reads: the scene and its assets, the device model, the serial port
+std::vector<std::string> run_inputs(const engine::SceneModel& scene, bool have_scene,
                                     const std::string& device_name) {
-  std::vector<std::string> in;
-  if (have_scene) in.push_back(scene_file);
+  std::vector<std::string> in = scene_inputs(scene, have_scene);
   for (const char* kind : {"sim:", "serial:"}) {
     const std::string k(kind);
     if (device_name.rfind(k, 0) == 0) in.push_back(device_name.substr(k.size()));
@@ -173,7 +172,7 @@ int run_run_command(const std::vector<std::string>& argv) {
   args.frame_size(width, height);
   // the outputs: none replaces an input or another output (the default folder is reused)
   const std::string out = args.text("--out", "hapto-out/run");
-  const std::vector<std::string> inputs = run_inputs(scene_file, have_scene, device_name);
+  const std::vector<std::string> inputs = run_inputs(scene, have_scene, device_name);
   if (args.has("--record")) check_record_path(args.text("--record"), out, inputs);
   auto device = make_device(scene, device_name, realtime);
   prepare_out_dir(args, "hapto-out/run", kRunOutputs, inputs);

@@ -45,6 +45,14 @@ std::size_t scene_generated_triangles(const SceneDef& def) {
   return total;
 }
 
+// the triangles a binary STL file's header declares (its size must match: 80 bytes of
+// header, a 4-byte count, 50 bytes a triangle); 0 for any other file
+std::size_t stl_header_triangles(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec) || !is_binary_stl(path)) return 0;
+  return static_cast<std::size_t>((std::filesystem::file_size(path, ec) - 84) / 50);
+}
+
 // a simulated device's model loads, and the device starts where the scripted hand's first
 // waypoint is: it must reach it; a later waypoint it cannot reach is a warning
 void check_simulated_device(SceneModel& scene) {
@@ -201,6 +209,10 @@ void check_texture(const SceneDef& def, const ObjectDef& obj) {
 TriangleMesh load_object_mesh(SceneModel& model, const ObjectDef& obj, SceneObjectInfo& info,
                               std::size_t& triangles) {
   const bool file = obj.source == ObjectDef::Source::mesh;
+  if (file) {  // a binary STL is counted from its header, before it is read
+    const std::string path = resolve_asset(model.def, obj.mesh, obj.mesh_at);
+    charge_triangles(triangles, stl_header_triangles(path), obj, obj.mesh_at);
+  }
   TriangleMesh mesh = object_mesh(model.def, obj, &info.clean);
   info.triangles = mesh.triangles.size();
   if (file) triangles = charge_triangles(triangles, info.triangles, obj, obj.mesh_at);

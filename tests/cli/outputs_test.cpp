@@ -88,6 +88,21 @@ TEST(Outputs, TheRecordingNeverReplacesTheSceneOrAnotherOutput) {
   EXPECT_EQ(read_file(o / "summary.json"), scene);
 }
 
+TEST(Outputs, ForceNeverRemovesAMeshTheSceneReads) {
+  // the scene's mesh sits in what would be the run's frames/ folder
+  const fs::path dir = scratch("asset");
+  fs::create_directories(dir / "out" / "frames");
+  fs::copy_file(std::string(HAPTO_SOURCE_DIR) + "/assets/meshes/open_box.obj",
+                dir / "out" / "frames" / "part.obj");
+  std::ofstream(dir / "scene.yaml")
+      << "objects:\n  - name: part\n    mesh: out/frames/part.obj\n    scale: 0.01\n";
+  const Result r =
+      run(kShort + (dir / "scene.yaml").string() + " --force --out " + (dir / "out").string());
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_NE(r.out.find("part.obj"), std::string::npos) << r.out;
+  EXPECT_TRUE(fs::exists(dir / "out" / "frames" / "part.obj"));
+}
+
 TEST(Outputs, AnOutFolderWithFilesIsRefusedUnlessForce) {
   const fs::path dir = scratch("nonempty");
   std::ofstream(dir / "trace.csv") << "the user's own trace\n";

@@ -183,5 +183,26 @@ TEST(SceneBudget, MeshFilesAreCountedAsTheyAreImported) {
   EXPECT_NE(std::string(e.what()).find("budget"), std::string::npos) << e.what();
 }
 
+//   a binary STL whose header says 7,000,000 triangles (a sparse file of the matching size)
+// Expected: refused from its header at its `mesh` field, before its 350 MB are read (the
+// message counts the header's triangles; reading would have found them all degenerate).
+TEST(SceneBudget, ABinaryStlIsCountedFromItsHeaderBeforeItIsRead) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("hapto_scene_test_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::uint32_t n = 7000000;
+  {
+    std::ofstream f(dir / "huge.stl", std::ios::binary);
+    const std::string header(80, ' ');
+    f.write(header.data(), 80);
+    f.write(reinterpret_cast<const char*>(&n), 4);  // little-endian, as the format is
+  }
+  std::filesystem::resize_file(dir / "huge.stl", 84 + 50 * std::uintmax_t{n});
+  const InputError e = error_of("objects:\n  - name: huge\n    mesh: huge.stl\n");
+  EXPECT_EQ(e.field(), "objects[0].mesh") << e.what();
+  EXPECT_NE(std::string(e.what()).find("huge: 7000000 triangles"), std::string::npos) << e.what();
+  std::filesystem::remove(dir / "huge.stl");
+}
+
 }  // namespace
 }  // namespace hapto::engine
