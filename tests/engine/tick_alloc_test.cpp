@@ -150,6 +150,44 @@ TEST(HapticTick, AllocatesNothingInContact) {
   EXPECT_EQ(after - before, 0);
 }
 
+// the proxy placed again (reset_proxy) while the hand is inside the mesh: the inside test,
+// the object turned off, and turned on again once the hand lifts out, allocate nothing
+TEST(HapticTick, AllocatesNothingFromInsideAMeshToOutside) {
+  REQUIRE_COUNTER();
+  const device::DeviceModel m = device::default_device_model();
+  device::SimDevice dev(m);
+  const Eigen::Vector3d c = m.workspace.centre;
+  dev.open();
+  device::HandDef hand;
+  hand.active = true;
+  hand.target = [c](double t, Eigen::Vector3d& p, Eigen::Vector3d& v) {
+    p = c + Eigen::Vector3d(0.0, 0.0, -0.01 + 0.03 * std::clamp(t - 1.0, 0.0, 1.0));
+    v.setZero();
+  };
+  dev.set_hand(hand);
+  HapticWorldDef def;
+  def.meshes.push_back(
+      {std::make_shared<const MeshBvh>(make_icosphere(0.05, 5, c + Eigen::Vector3d(0, 0, -0.05))),
+       Eigen::Isometry3d::Identity(), Material{}});
+  const HapticWorld world(std::move(def));
+  auto loop = std::make_unique<HapticLoop>(dev, world);
+  for (int k = 0; k < 500; ++k) {  // warm-up, pressing 1 cm in
+    loop->tick();
+    dev.advance(1e-3);
+  }
+  ASSERT_TRUE(loop->state().in_contact);
+  loop->reset_proxy();  // placed again, inside
+  const long before = g_allocations.load();
+  for (int k = 0; k < 2000; ++k) {  // out by t = 2 s, and on
+    loop->tick();
+    dev.advance(1e-3);
+  }
+  const long after = g_allocations.load();
+  EXPECT_EQ(loop->counters().started_inside, 1u);
+  EXPECT_TRUE(loop->world().enabled(0));  // the hand is out: felt again
+  EXPECT_EQ(after - before, 0);
+}
+
 TEST(HapticTick, AllocatesNothingWithMovingBodiesAndARecorder) {
   REQUIRE_COUNTER();
   // a dynamic box under the pressing hand, its pose changing every tick; every tick
