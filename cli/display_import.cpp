@@ -5,36 +5,31 @@
 #include <assimp/scene.h>
 
 #include <assimp/Importer.hpp>
-#include <filesystem>
 #include <stdexcept>
 
+#include "hapto/device/yaml_reader.hpp"
+#include "hapto/engine/asset_files.hpp"
+#include "hapto/engine/texture_check.hpp"
 #include "hapto/render/png_file.hpp"
 
 namespace hapto::cli {
 
 std::optional<TexturedMesh> import_textured_mesh(const std::string& path, double scale,
-                                                 char up_axis) {
+                                                 char up_axis, const std::string& asset_root) {
   Assimp::Importer importer;
+  const engine::AssetFiles files(importer, asset_root);
   const aiScene* scene = importer.ReadFile(
       path, aiProcess_Triangulate | aiProcess_PreTransformVertices | aiProcess_GenNormals);
+  files.throw_if_refused(path);
   if (!scene || !scene->mRootNode) {
     throw std::runtime_error(path + ": cannot read it for display: " + importer.GetErrorString());
   }
   TexturedMesh out;
+  out.texture_file = engine::display_texture_of(*scene, path);
   render::Geometry& g = out.geometry;
   for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
     const aiMesh* mesh = scene->mMeshes[m];
     if (!mesh->HasTextureCoords(0) || !(mesh->mPrimitiveTypes & aiPrimitiveType_TRIANGLE)) continue;
-    // the first textured material names the texture
-    if (out.texture_file.empty() && mesh->mMaterialIndex < scene->mNumMaterials) {
-      aiString file;
-      if (scene->mMaterials[mesh->mMaterialIndex]->GetTexture(aiTextureType_DIFFUSE, 0, &file) ==
-              AI_SUCCESS &&
-          file.length > 0 && file.C_Str()[0] != '*') {  // ("*N": embedded, not supported)
-        out.texture_file =
-            (std::filesystem::path(path).parent_path() / file.C_Str()).lexically_normal().string();
-      }
-    }
     const auto base = static_cast<std::uint32_t>(g.positions.size());
     for (unsigned v = 0; v < mesh->mNumVertices; ++v) {
       const aiVector3D& p = mesh->mVertices[v];
@@ -59,7 +54,14 @@ std::optional<TexturedMesh> import_textured_mesh(const std::string& path, double
 }
 
 render::Texture load_texture(const std::string& path) {
-  const image::Image img = image::read_png(path);
+  engine::read_texture_header(path);  // a regular file, a PNG within the limits, or the reason
+  const std::string png = read_input_file(path, engine::kMaxTextureFileBytes, "texture");
+  image::Image img;
+  try {
+    img = image::read_png_memory(png, engine::kMaxTextureSide);
+  } catch (const std::runtime_error& e) {  // e.g. cut short after its header
+    throw InputError(path, 0, 0, "", e.what());
+  }
   render::Texture t;
   t.width = img.width;
   t.height = img.height;

@@ -192,6 +192,7 @@ int run_run_command(const std::vector<std::string>& argv) {
   fd.folder = (std::filesystem::path(out) / "frames").string();
   fd.width = width;
   fd.height = height;
+  fd.enabled = def.frame_rate_hz > 0.0;
   SceneFrames frames(scene, fd);
   if (def.frame_rate_hz > 0.0) {
     engine.set_frame_sink([&frames](const engine::FrameInput& in) { frames.frame(in); });

@@ -26,13 +26,15 @@ struct SceneFrames::Gl {
 
 SceneFrames::SceneFrames(const engine::SceneModel& scene, SceneFramesDef def)
     : scene_(scene), def_(std::move(def)) {
-  model_ = std::make_unique<render::RenderModel>(render_model_for(scene_, &scene_object_of_));
+  if (def_.enabled) {
+    model_ = std::make_unique<render::RenderModel>(render_model_for(scene_, &scene_object_of_));
+  }
 }
 
 SceneFrames::~SceneFrames() = default;
 
 void SceneFrames::frame(const engine::FrameInput& in) {
-  if (error_ || finished_) return;
+  if (error_ || finished_ || !model_) return;
   try {
     // GL on this thread, on the first frame
     if (!gl_) {

@@ -19,6 +19,7 @@ struct SceneFramesDef {
   std::string folder;  // created on the first frame
   int width = 640, height = 480;
   int camera = 0;
+  bool enabled = true;  // false (--no-frames): nothing is loaded for display, no texture read
 };
 
 class SceneFrames {

@@ -31,7 +31,7 @@ render::Geometry geometry_of(const engine::TriangleMesh& m) {
 std::optional<TexturedMesh> textured(const engine::SceneDef& s, const engine::ObjectDef& o) {
   if (o.source != engine::ObjectDef::Source::mesh || !o.display.mesh.empty()) return std::nullopt;
   const std::string path = engine::resolve_asset(s, o.mesh, o.mesh_at);
-  std::optional<TexturedMesh> t = import_textured_mesh(path, o.scale, o.up_axis);
+  std::optional<TexturedMesh> t = import_textured_mesh(path, o.scale, o.up_axis, s.asset_root);
   if (!o.display.texture.empty()) {
     const engine::SourceLocation& at = o.display.texture_at;
     if (!t) {
@@ -42,6 +42,17 @@ std::optional<TexturedMesh> textured(const engine::SceneDef& s, const engine::Ob
   }
   if (!t || t->texture_file.empty()) return std::nullopt;
   return t;
+}
+
+// the object's texture, refusals located at the field that names it
+render::Texture texture_of(const engine::ObjectDef& o, const std::string& file) {
+  try {
+    return load_texture(file);
+  } catch (const InputError& e) {
+    const bool own = o.display.texture.empty() || o.display.texture_at.file.empty();
+    const engine::SourceLocation& at = own ? o.mesh_at : o.display.texture_at;
+    throw InputError(at.file, at.line, at.column, at.field, o.name + ": " + e.what());
+  }
 }
 
 }  // namespace
@@ -146,7 +157,7 @@ render::RenderModelDef render_model_for(const engine::SceneModel& scene,
     } else if (auto tex = textured(s, o)) {
       // the asset's UVs and its texture (or the scene's)
       mesh.geometry = std::move(tex->geometry);
-      mesh.texture = load_texture(tex->texture_file);
+      mesh.texture = texture_of(o, tex->texture_file);
       mesh.closed = w < 0 || scene.objects[i].clean.open_edges == 0;
     } else if (w >= 0) {
       const engine::TriangleMesh& tm =

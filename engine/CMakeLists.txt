@@ -7,6 +7,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
 
 add_library(hapto_engine STATIC
+  src/asset_files.cpp
   src/engine.cpp
   src/haptic_bodies.cpp
   src/haptic_loop.cpp
@@ -15,6 +16,7 @@ add_library(hapto_engine STATIC
   src/mesh_bvh.cpp
   src/mesh_import.cpp
   src/mesh_import_clean.cpp
+  src/mesh_import_gltf.cpp
   src/mesh_import_ply.cpp
   src/mesh_import_stl.cpp
   src/mesh_import_write.cpp
@@ -32,7 +34,9 @@ add_library(hapto_engine STATIC
   src/replay.cpp
   src/scene_io.cpp
   src/scene_model.cpp
+  src/scene_textures.cpp
   src/shapes.cpp
+  src/texture_check.cpp
   src/tick_stats.cpp
   src/touch_probe.cpp
   src/triangle_mesh.cpp

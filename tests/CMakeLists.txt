@@ -18,6 +18,7 @@ hapto_test(device_tests
   device/identification_test.cpp
   device/capability_test.cpp
   device/model_io_test.cpp
+  device/input_file_test.cpp
   device/report_test.cpp
   device/sim_plant_test.cpp
   device/evaluation_test.cpp)
@@ -27,6 +28,7 @@ hapto_test(cli_tests
   cli/cli_test.cpp
   cli/device_faults_test.cpp
   cli/flags_test.cpp
+  cli/input_files_test.cpp
   cli/outputs_test.cpp
   cli/run_test.cpp
   cli/scene_check_test.cpp)

@@ -5,8 +5,12 @@
 #include <cerrno>
 #include <cmath>
 #include <cstring>
-#include <fstream>
 #include <sstream>
+#include <unordered_map>
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <yaml-cpp/yaml.h>
 
@@ -47,6 +51,33 @@ std::string format_number(double v) {
   return os.str();
 }
 
+// yaml-cpp keeps both entries of a key given twice and finds the first: refused here, in
+// every map of the tree, at the second one
+void refuse_duplicate_keys(const YAML::Node& node, const std::string& file,
+                           const std::string& path) {
+  if (node.IsSequence()) {
+    for (std::size_t i = 0; i < node.size(); ++i) {
+      refuse_duplicate_keys(node[i], file, path + "[" + std::to_string(i) + "]");
+    }
+    return;
+  }
+  if (!node.IsMap()) return;
+  std::unordered_map<std::string, YAML::Mark> seen;
+  for (const auto& kv : node) {
+    if (!kv.first.IsScalar()) continue;
+    const std::string& key = kv.first.Scalar();
+    const std::string field = path.empty() ? key : path + "." + key;
+    const YAML::Mark at = kv.first.Mark();
+    const auto [first, fresh] = seen.emplace(key, at);
+    if (!fresh) {
+      throw InputError(file, at.line + 1, at.column + 1, field,
+                       "duplicate key '" + key + "' (first at line " +
+                           std::to_string(first->second.line + 1) + ")");
+    }
+    refuse_duplicate_keys(kv.second, file, field);
+  }
+}
+
 }  // namespace
 
 InputError::InputError(std::string file, int line, int column, std::string field, std::string what)
@@ -71,14 +102,78 @@ std::string nearest_word(const std::string& word, const std::vector<std::string>
   return best;
 }
 
+namespace {
+
+// what a file that is not a regular file is, for the message
+std::string file_kind(mode_t mode) {
+  if (S_ISFIFO(mode)) return "a FIFO";
+  if (S_ISCHR(mode)) return "a character device";
+  if (S_ISBLK(mode)) return "a block device";
+  if (S_ISDIR(mode)) return "a folder";
+  if (S_ISSOCK(mode)) return "a socket";
+  return "not a regular file";
+}
+
+// InputError unless st is a regular file of at most max_bytes
+void check_regular(const std::string& path, const struct stat& st, std::uintmax_t max_bytes,
+                   const std::string& what) {
+  if (!S_ISREG(st.st_mode)) {
+    throw InputError(path, 0, 0, "",
+                     "the " + what + " is " + file_kind(st.st_mode) + ", not a regular file");
+  }
+  if (static_cast<std::uintmax_t>(st.st_size) > max_bytes) {
+    throw InputError(path, 0, 0, "",
+                     "the " + what + " has " + std::to_string(st.st_size) +
+                         " bytes, more than the limit of " + std::to_string(max_bytes));
+  }
+}
+
+}  // namespace
+
+InputFile open_input_file(const std::string& path, std::uintmax_t max_bytes,
+                          const std::string& what) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) {
+    throw InputError(path, 0, 0, "", "cannot open the " + what + ": " + std::strerror(errno));
+  }
+  check_regular(path, st, max_bytes, what);
+  // non-blocking, so that a FIFO swapped in after the stat cannot block the open either
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) {
+    throw InputError(path, 0, 0, "", "cannot open the " + what + ": " + std::strerror(errno));
+  }
+  InputFile file(::fdopen(fd, "rb"));
+  if (!file) {
+    ::close(fd);
+    throw InputError(path, 0, 0, "", "cannot open the " + what + ": " + std::strerror(errno));
+  }
+  if (::fstat(fd, &st) != 0) {
+    throw InputError(path, 0, 0, "", "cannot open the " + what + ": " + std::strerror(errno));
+  }
+  check_regular(path, st, max_bytes, what);
+  ::fcntl(fd, F_SETFL, ::fcntl(fd, F_GETFL) & ~O_NONBLOCK);
+  return file;
+}
+
+std::string read_input_file(const std::string& path, std::uintmax_t max_bytes,
+                            const std::string& what) {
+  const InputFile file = open_input_file(path, max_bytes, what);
+  std::string data;
+  char buf[1 << 16];
+  for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, file.get())) > 0;) {
+    if (data.size() + n > max_bytes) {  // grown since the check (or /proc-like)
+      throw InputError(
+          path, 0, 0, "",
+          "the " + what + " holds more than the limit of " + std::to_string(max_bytes) + " bytes");
+    }
+    data.append(buf, n);
+  }
+  if (std::ferror(file.get()) != 0) throw InputError(path, 0, 0, "", "cannot read the " + what);
+  return data;
+}
+
 std::string read_text_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in)
-    throw InputError(path, 0, 0, "", std::string("cannot open the file: ") + std::strerror(errno));
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw InputError(path, 0, 0, "", "cannot read the file");
-  return text.str();
+  return read_input_file(path, kMaxTextFileBytes, "file");
 }
 
 MapReader MapReader::from_file(const std::string& path) {
@@ -87,13 +182,20 @@ MapReader MapReader::from_file(const std::string& path) {
 
 MapReader MapReader::from_text(const std::string& text, const std::string& file_name) {
   // parse; yaml-cpp marks are 0-based
-  YAML::Node root;
+  std::vector<YAML::Node> documents;
   try {
-    root = YAML::Load(text);
+    documents = YAML::LoadAll(text);
   } catch (const YAML::Exception& e) {
     throw InputError(file_name, e.mark.line + 1, e.mark.column + 1, "",
                      "YAML syntax error: " + e.msg);
   }
+  if (documents.size() > 1) {
+    const YAML::Mark m = documents[1].Mark();
+    throw InputError(file_name, m.is_null() ? 0 : m.line + 1, m.is_null() ? 0 : m.column + 1, "",
+                     "a second YAML document: the file must hold one");
+  }
+  const YAML::Node root = documents.empty() ? YAML::Node() : documents.front();
+  refuse_duplicate_keys(root, file_name, "");
   if (!root.IsMap()) {
     throw InputError(file_name, 1, 1, "", "expected a YAML map at the top level");
   }

@@ -19,6 +19,7 @@
 #include <assimp/Importer.hpp>
 
 #include "hapto/device/yaml_reader.hpp"
+#include "hapto/engine/asset_files.hpp"
 #include "mesh_import_internal.hpp"
 
 namespace hapto::engine {
@@ -26,18 +27,7 @@ namespace hapto::engine {
 namespace detail {
 
 std::string read_whole_file(const std::string& path) {
-  std::FILE* f = std::fopen(path.c_str(), "rb");
-  if (f == nullptr) throw InputError(path, 0, 0, "", "cannot open the mesh file");
-  std::string data;
-  char buf[1 << 16];
-  std::error_code ec;
-  const std::uintmax_t size = std::filesystem::file_size(path, ec);
-  if (!ec) data.reserve(size);
-  for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, f)) > 0;) data.append(buf, n);
-  const bool failed = std::ferror(f) != 0;
-  std::fclose(f);
-  if (failed) throw InputError(path, 0, 0, "", "cannot read the mesh file");
-  return data;
+  return read_input_file(path, kMaxMeshFileBytes, "mesh file");
 }
 
 }  // namespace detail
@@ -46,6 +36,8 @@ namespace {
 
 constexpr double kHugeCoordinate = 1e6;  // [m] after scaling: surely a unit mistake
 constexpr int kMaxNodeDepth = 256;       // assimp scene graphs deeper than this are refused
+// the most triangles a scene graph may instance (its meshes, once per node using them)
+constexpr std::size_t kMaxInstancedTriangles = std::size_t{1} << 24;
 
 std::string lower_extension(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
@@ -56,10 +48,8 @@ std::string lower_extension(const std::string& path) {
 
 std::string file_start(const std::string& path, std::size_t n) {
   std::string s(n, '\0');
-  std::FILE* f = std::fopen(path.c_str(), "rb");
-  if (f == nullptr) return {};
-  s.resize(std::fread(s.data(), 1, n, f));
-  std::fclose(f);
+  const InputFile f = open_input_file(path, kMaxMeshFileBytes, "mesh file");
+  s.resize(std::fread(s.data(), 1, n, f.get()));
   return s;
 }
 
@@ -276,6 +266,7 @@ void check_collada_index_lists(const std::string& path) {
 struct Gathered {
   TriangleMesh mesh;
   std::size_t non_triangles = 0;
+  std::string texture;  // display_texture_of the assimp scene
 };
 
 // all meshes of the scene graph, with their node transforms, into one mesh
@@ -289,6 +280,11 @@ void gather(const std::string& path, const aiScene* scene, const aiNode* node,
     }
     const aiMesh* mesh = scene->mMeshes[node->mMeshes[m]];
     if (mesh == nullptr || (mesh->mNumVertices > 0 && mesh->mVertices == nullptr)) continue;
+    if (out.mesh.triangles.size() + mesh->mNumFaces > kMaxInstancedTriangles) {
+      throw InputError(path, 0, 0, "",
+                       "the scene graph instances more than " +
+                           std::to_string(kMaxInstancedTriangles) + " triangles");
+    }
     const auto base = static_cast<std::uint32_t>(out.mesh.vertices.size());
     for (unsigned v = 0; v < mesh->mNumVertices; ++v) {
       const aiVector3D p = X * mesh->mVertices[v];
@@ -316,7 +312,7 @@ void gather(const std::string& path, const aiScene* scene, const aiNode* node,
   }
 }
 
-Gathered read_with_assimp(const std::string& path, std::uintmax_t size) {
+Gathered read_with_assimp(const std::string& path, std::uintmax_t size, const std::string& root) {
   const std::string ext = lower_extension(path);
   const std::string head = file_start(path, 8);
   // assimp reads a file as OFF by its extension or, when it finds no reader by the
@@ -329,8 +325,13 @@ Gathered read_with_assimp(const std::string& path, std::uintmax_t size) {
   if (off) check_off_face_lines(path);
   if (ext == ".dae" || file_start(path, 512).find("<COLLADA") != std::string::npos)
     check_collada_index_lists(path);
+  if (ext == ".gltf" || ext == ".glb" || head.rfind("glTF", 0) == 0) {
+    detail::check_gltf_node_graph(path);
+  }
   Assimp::Importer importer;
+  const AssetFiles files(importer, root);
   const aiScene* scene = importer.ReadFile(path, aiProcess_Triangulate | aiProcess_SortByPType);
+  files.throw_if_refused(path);
   if (scene == nullptr || scene->mRootNode == nullptr) {
     const std::string why = importer.GetErrorString();
     throw InputError(
@@ -339,6 +340,7 @@ Gathered read_with_assimp(const std::string& path, std::uintmax_t size) {
   }
   Gathered g;
   gather(path, scene, scene->mRootNode, aiMatrix4x4(), 0, g);
+  g.texture = display_texture_of(*scene, path);
   return g;
 }
 
@@ -347,9 +349,8 @@ Gathered read_with_assimp(const std::string& path, std::uintmax_t size) {
 TriangleMesh import_mesh(const std::string& path, const MeshImportDef& def,
                          MeshCleanReport* report) {
   std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) {
-    throw InputError(path, 0, 0, "", "no such mesh file");
-  }
+  if (!std::filesystem::exists(path, ec)) throw InputError(path, 0, 0, "", "no such mesh file");
+  open_input_file(path, kMaxMeshFileBytes, "mesh file");  // a regular file within the limit
   const std::uintmax_t size = std::filesystem::file_size(path, ec);
   if (ec || size == 0) throw InputError(path, 0, 0, "", "the mesh file is empty");
   const std::string ext = lower_extension(path);
@@ -364,7 +365,10 @@ TriangleMesh import_mesh(const std::string& path, const MeshImportDef& def,
       g.mesh = read_stl_binary(path);
       reader = "stl";
     } else {
-      g = read_with_assimp(path, size);
+      const std::string root = def.asset_root.empty()
+                                   ? std::filesystem::path(path).parent_path().string()
+                                   : def.asset_root;
+      g = read_with_assimp(path, size, root.empty() ? "." : root);
     }
   } catch (const std::bad_alloc&) {
     throw InputError(path, 0, 0, "", "not enough memory to import the mesh");
@@ -396,6 +400,7 @@ TriangleMesh import_mesh(const std::string& path, const MeshImportDef& def,
   if (mesh.triangles.empty()) throw InputError(path, 0, 0, "", "no triangles left after cleaning");
   rep.non_triangles_dropped = g.non_triangles;
   rep.reader = reader;
+  rep.texture = g.texture;
   if (report != nullptr) *report = rep;
   return mesh;
 }

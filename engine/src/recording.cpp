@@ -21,6 +21,8 @@ namespace {
 
 constexpr char kMagic[8] = {'H', 'A', 'P', 'T', 'O', 'R', 'E', 'C'};
 constexpr std::uint32_t kVersion = 1;
+// the largest recording read back: 6 h at 1 kHz [bytes]
+constexpr std::uintmax_t kMaxRecordingBytes = std::uintmax_t{4} << 30;
 
 // a fixed-size byte image of a record, built field by field
 struct Bytes {
@@ -37,7 +39,7 @@ struct Bytes {
 };
 
 struct Reader {
-  const std::vector<unsigned char>& buf;
+  const std::string& buf;
   std::size_t at = 0;
   bool ok = true;
   template <typename T>
@@ -62,7 +64,7 @@ struct Reader {
       ok = false;
       return {};
     }
-    std::string s(reinterpret_cast<const char*>(buf.data() + at), len);
+    std::string s(buf.data() + at, len);
     at += len;
     return s;
   }
@@ -201,14 +203,8 @@ bool is_recording_file(const std::string& path) {
 }
 
 Recording read_recording(const std::string& path) {
-  std::FILE* f = std::fopen(path.c_str(), "rb");
-  if (!f)
-    throw InputError(path, 0, 0, "recording", std::string("cannot read: ") + std::strerror(errno));
-  std::vector<unsigned char> buf;
-  unsigned char chunk[65536];
-  std::size_t n;
-  while ((n = std::fread(chunk, 1, sizeof chunk, f)) > 0) buf.insert(buf.end(), chunk, chunk + n);
-  std::fclose(f);
+  // a regular file within the limit (InputError naming the path otherwise)
+  const std::string buf = read_input_file(path, kMaxRecordingBytes, "recording");
   if (buf.size() < 12 || std::memcmp(buf.data(), kMagic, 8) != 0) {
     throw InputError(path, 0, 0, "header", "not a hapto recording (no HAPTOREC header)");
   }

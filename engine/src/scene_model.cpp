@@ -10,6 +10,7 @@
 #include "hapto/device/yaml_reader.hpp"
 #include "hapto/engine/body_exchange.hpp"
 #include "hapto/engine/mass_properties.hpp"
+#include "hapto/engine/texture_check.hpp"
 
 namespace hapto::engine {
 
@@ -245,6 +246,7 @@ SceneModel compile_scene(const SceneDef& def) {
     check_texture(def, obj);
     if (obj.source != ObjectDef::Source::primitive) {
       TriangleMesh mesh = load_object_mesh(model, obj, info, triangles);
+      check_object_texture(def, obj, info.clean.texture);  // its PNG header (texture_check.hpp)
       if (obj.haptic) {
         auto bvh = std::make_shared<const MeshBvh>(mesh);
         info.bvh_build_ms = bvh->build_ms();

@@ -35,16 +35,10 @@ Image rgb_from_rgba(int width, int height, const std::uint8_t* rgba, RowOrder or
   return img;
 }
 
-Image read_png(const std::string& path) {
-  // libpng's simplified api converts every colour type and depth to 8-bit rgb for us
-  png_image png;
-  std::memset(&png, 0, sizeof png);
-  png.version = PNG_IMAGE_VERSION;
-  if (png_image_begin_read_from_file(&png, path.c_str()) == 0) {
-    const std::string reason = png.message;
-    png_image_free(&png);
-    throw std::runtime_error("cannot read PNG '" + path + "': " + reason);
-  }
+namespace {
+
+// the pixels of a png whose header was read; png_image_free'd either way
+Image finish_read(png_image& png, const std::string& what) {
   png.format = PNG_FORMAT_RGB;
   Image img;
   img.width = static_cast<int>(png.width);
@@ -53,9 +47,45 @@ Image read_png(const std::string& path) {
   if (png_image_finish_read(&png, nullptr, img.rgb.data(), 0, nullptr) == 0) {
     const std::string reason = png.message;
     png_image_free(&png);
-    throw std::runtime_error("cannot read PNG '" + path + "': " + reason);
+    throw std::runtime_error(what + ": " + reason);
   }
   return img;
+}
+
+}  // namespace
+
+Image read_png(const std::string& path) {
+  // libpng's simplified api converts every colour type and depth to 8-bit rgb for us
+  png_image png;
+  std::memset(&png, 0, sizeof png);
+  png.version = PNG_IMAGE_VERSION;
+  const std::string what = "cannot read PNG '" + path + "'";
+  if (png_image_begin_read_from_file(&png, path.c_str()) == 0) {
+    const std::string reason = png.message;
+    png_image_free(&png);
+    throw std::runtime_error(what + ": " + reason);
+  }
+  return finish_read(png, what);
+}
+
+Image read_png_memory(const std::string& bytes, int max_side) {
+  png_image png;
+  std::memset(&png, 0, sizeof png);
+  png.version = PNG_IMAGE_VERSION;
+  const std::string what = "cannot read the PNG";
+  if (png_image_begin_read_from_memory(&png, bytes.data(), bytes.size()) == 0) {
+    const std::string reason = png.message;
+    png_image_free(&png);
+    throw std::runtime_error(what + ": " + reason);
+  }
+  if (png.width > static_cast<png_uint_32>(max_side) ||
+      png.height > static_cast<png_uint_32>(max_side)) {
+    const std::string size = std::to_string(png.width) + " x " + std::to_string(png.height);
+    png_image_free(&png);
+    throw std::runtime_error(what + ": it declares " + size + " pixels, more than " +
+                             std::to_string(max_side) + " a side");
+  }
+  return finish_read(png, what);
 }
 
 }  // namespace hapto::image

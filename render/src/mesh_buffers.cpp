@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cassert>
 #include <cstdint>
+#include <stdexcept>
+#include <string>
 
 namespace hapto::render::detail {
 namespace {
@@ -32,6 +34,18 @@ GLuint upload_texture(const GlApi& gl, const Texture& t) {
   return tex;
 }
 
+// a texture beyond this GL's GL_MAX_TEXTURE_SIZE fails with GL_INVALID_VALUE: refused before
+// anything is created
+void check_texture_size(const GlApi& gl, const Texture& t) {
+  GLint max_size = 0;
+  gl.GetIntegerv(GL_MAX_TEXTURE_SIZE, &max_size);
+  if (t.width > max_size || t.height > max_size) {
+    throw std::runtime_error("a texture of " + std::to_string(t.width) + " x " +
+                             std::to_string(t.height) + " pixels: this GL draws at most " +
+                             std::to_string(max_size) + " a side");
+  }
+}
+
 const void* byte_offset(std::size_t bytes) { return reinterpret_cast<const void*>(bytes); }
 
 }  // namespace
@@ -39,6 +53,7 @@ const void* byte_offset(std::size_t bytes) { return reinterpret_cast<const void*
 MeshBuffers::MeshBuffers(const GlApi& gl, const std::vector<Geometry>& levels,
                          const Texture* texture)
     : gl_(gl) {
+  if (texture != nullptr && !texture->empty()) check_texture_size(gl, *texture);
   // interleave every level into one vertex array, offsetting each level's indices
   const bool with_uv = !levels.empty() && !levels[0].uvs.empty();
   const std::size_t floats = with_uv ? 8 : 6;

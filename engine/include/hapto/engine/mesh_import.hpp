@@ -25,6 +25,9 @@ struct MeshImportDef {
   double scale = 1.0;                // file units -> metres
   double weld_tolerance_rel = 1e-7;  // times the bounding-box diagonal
   MeshReader reader = MeshReader::automatic;
+  // every file the mesh references (an OBJ's mtllib, a glTF's buffers, ...) must lie under
+  // this folder ("": the mesh file's own folder)
+  std::string asset_root{};
 };
 
 struct MeshCleanReport {
@@ -37,9 +40,13 @@ struct MeshCleanReport {
   // filled by import_mesh only
   std::size_t non_triangles_dropped = 0;  // points and lines in the file
   std::string reader{};                   // "ply", "stl" or "assimp"
+  std::string texture{};  // the texture display would show (display_texture_of), unchecked
 };
 
-// throws hapto::InputError naming the path: missing or unreadable file, a format no
+// throws hapto::InputError naming the path: missing or unreadable file, not a regular file
+// or larger than kMaxMeshFileBytes (asset_files.hpp), a file it references outside the
+// asset root or refused for the same reasons, a glTF node with several parents, more than
+// 2^24 triangles instanced by the scene graph, a format no
 // reader can import, a malformed or truncated file, indices out of range, no triangles,
 // NaN or huge coordinates
 TriangleMesh import_mesh(const std::string& path, const MeshImportDef& def = {},

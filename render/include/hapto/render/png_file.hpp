@@ -17,4 +17,9 @@ void write_png(const std::string& path, const Image& img);
 // throws std::runtime_error naming path and libpng's reason.
 Image read_png(const std::string& path);
 
+// a png held in memory, as read_png; one declaring more than max_side pixels a side is
+// refused from its header, before anything is allocated. throws std::runtime_error with
+// libpng's reason (a truncated file: "cannot read the PNG: ..."), not naming a file.
+Image read_png_memory(const std::string& bytes, int max_side);
+
 }  // namespace hapto::image
