@@ -104,7 +104,9 @@ CouplingForce HapticBodies::couple(HapticWorld& world, const ToolPose& tool) noe
     double best = grasp_.reach_m;
     for (int b = 0; b < count(); ++b) {
       const int o = links_[static_cast<std::size_t>(b)].world_object;
-      if (o < 0 || !world.enabled(o)) continue;
+      // (not the one just let go; one the hand is inside is off for the proxy, but is
+      // there to be grasped)
+      if (o < 0 || b == released_) continue;
       const WorldClosest c = world.closest_object(o, tool.p_W, best);
       if (c.found && c.distance <= best) {
         best = c.distance;

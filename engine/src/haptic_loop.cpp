@@ -67,8 +67,8 @@ void HapticLoop::tick() noexcept {
   device::JointCommand cmd;
   bool write_zero = sample_faulted(read_ok);
 
-  // kinematics in the device frame, then the world
-  Eigen::Vector3d p_D = Eigen::Vector3d::Zero(), v_D = Eigen::Vector3d::Zero();
+  // kinematics in the device frame, then the world (a faulted tick shows the last pose)
+  Eigen::Vector3d p_D = last_p_D_, v_D = Eigen::Vector3d::Zero();
   Eigen::Matrix3d J = Eigen::Matrix3d::Zero();
   if (!write_zero) {
     const device::FkResult fk =
@@ -81,6 +81,7 @@ void HapticLoop::tick() noexcept {
       write_zero = true;
     } else {
       p_D = fk.p;
+      last_p_D_ = p_D;
       J = device::jacobian(model.geometry, sample_.alpha, p_D);
       v_D = J * sample_.alpha_dot;
     }

@@ -34,7 +34,7 @@ TEST(RunHealth, ADeviceThatNeverAnswersIsNoGoodRun) {
   // opening /dev/ptmx makes a new pty whose other end nobody holds
   const std::string out = scratch("ptmx");
   const hapto_test::Result r =
-      run("run scenes/wall.yaml --device serial:/dev/ptmx --duration 0.5 --no-frames --out " + out +
+      run("run " HAPTO_SOURCE_DIR "/scenes/wall.yaml --device serial:/dev/ptmx --duration 0.5 --no-frames --out " + out +
           "/run --json");
   EXPECT_EQ(r.status, 1) << r.out;
   EXPECT_NE(r.out.find("warning: the device faulted on"), std::string::npos) << r.out;

@@ -118,23 +118,27 @@ TEST(EngineLink, HaptoRunDrivesTheEmulatorOverTheSerialLink) {
   std::filesystem::remove_all(out);
 }
 
-// the largest rise of the force from one tick of trace.csv to the next beyond what the
-// fade-in allows over the device time between them (rate_n_per_s) [N]
-double largest_rise_beyond(const std::filesystem::path& trace_csv, double rate_n_per_s) {
+// how far the force in trace.csv rises above the fade-in's line rate_n_per_s (t - t_resume)
+// over the ramp_s after the first tick past t_resume, the device time the link resumed;
+// the force of that first tick goes to *first_n [N]
+double above_fade_in(const std::filesystem::path& trace_csv, double t_after, double rate_n_per_s,
+                     double ramp_s, double* first_n) {
   std::ifstream in(trace_csv);
   std::string line;
   std::getline(in, line);  // the header: t_s, tool (3), proxy (3), force (3), ...
-  double worst = 0.0, t_prev = -1.0, f_prev = 0.0;
+  double worst = -1e300, t_resume = -1.0;
   while (std::getline(in, line)) {
     std::vector<double> v;
     std::stringstream row(line);
     for (std::string cell; std::getline(row, cell, ',');) v.push_back(std::stod(cell));
-    if (v.size() < 10) continue;
+    if (v.size() < 10 || v[0] <= t_after) continue;
     const double t = v[0], f = std::sqrt(v[7] * v[7] + v[8] * v[8] + v[9] * v[9]);
-    if (t_prev >= 0.0)
-      worst = std::max(worst, f - f_prev - rate_n_per_s * std::max(0.0, t - t_prev));
-    t_prev = t;
-    f_prev = f;
+    if (t_resume < 0.0) {
+      t_resume = t;
+      *first_n = f;
+    }
+    if (t > t_resume + ramp_s) break;
+    worst = std::max(worst, f - rate_n_per_s * (t - t_resume));
   }
   return worst;
 }
@@ -144,8 +148,8 @@ double largest_rise_beyond(const std::filesystem::path& trace_csv, double rate_n
 // An emulated hand (300 N/m) holds the handle where it starts, 1.5 cm above the floor.
 // Expected properties: during the stall every read fails (zero torque, counted) and the
 // limp handle sinks under the hand into the floor; when frames resume the force fades
-// back in as at start: no rise between two ticks beyond max_force_n per force_ramp_s
-// (20 N per 0.5 s) of the device time between them. (Before, it jumped 0 -> 20 N in one tick.)
+// back in as at start: under the line max_force_n per force_ramp_s (20 N per 0.5 s) from
+// the first frame after the stall. (Before, it jumped 0 -> 20 N in one tick.)
 TEST(EngineLink, HaptoRunDrivesTheEmulatorThroughAStallAndTheForceFadesBackIn) {
   Emulator emu(
       {"--watchdog-ms", "1000", "--hand", "300", "--stall-after-ms", "200", "--stall-ms", "600"});
@@ -157,7 +161,10 @@ TEST(EngineLink, HaptoRunDrivesTheEmulatorThroughAStallAndTheForceFadesBackIn) {
   ASSERT_EQ(r.status, 0) << r.out;
   ASSERT_GT(hapto_test::json_number(r.out, "device_faults"), 300.0) << r.out;  // the stall
   EXPECT_GT(hapto_test::json_number(r.out, "max_force_n"), 3.0) << r.out;      // it came back
-  EXPECT_LT(largest_rise_beyond(out / "trace.csv", 20.0 / 0.5), 0.5) << r.out;
+  // after device time 0.8 s the frames come again: under the line 20 N per 0.5 s from there
+  double first_n = -1.0;
+  EXPECT_LT(above_fade_in(out / "trace.csv", 0.8, 20.0 / 0.5, 0.5, &first_n), 0.05) << r.out;
+  EXPECT_LT(first_n, 0.05);  // (it was 20 N at once)
   std::filesystem::remove_all(out);
 }
 

@@ -175,6 +175,8 @@ TEST(DeviceSafety, AnglesBeyondTheJointLimitsAreAFault) {
   for (int k = 0; k < 10; ++k) loop.tick();
   EXPECT_EQ(loop.counters().joint_limit_faults, 10u);
   EXPECT_TRUE(dev.last_sent().tau.isZero(0.0));
+  // what the other threads see of a faulted tick: the last pose, not the frame's origin
+  EXPECT_LT((loop.state().tool_W - centre()).norm(), 1e-9);
   // just inside the margin past a stop is still a pose; past it is not
   dev.sample.alpha =
       Eigen::Vector3d::Constant(delta7().limits.alpha_max + 0.5 * device::kJointLimitMarginRad);

@@ -203,8 +203,9 @@ class HapticLoop {
   TripleBuffer<HapticState> mailbox_;
   TripleBuffer<HapticInput> inbox_;
   HapticInput input_;
-  double t_start_ = -1.0;             // device time of the first tick [s]
-  double t_last_served_ = -1.0;       // device time of the latest valid sample [s]
+  double t_start_ = -1.0;        // device time of the first tick [s]
+  double t_last_served_ = -1.0;  // device time of the latest valid sample [s]
+  Eigen::Vector3d last_p_D_ = Eigen::Vector3d::Zero();  // the last pose FK gave [m]
   double ramp_start_ = -1.0;          // device time the force last began to fade in [s]
   double last_force_t_ = -1.0;        // device time of the last tick that sent torque [s]
   std::vector<char> inside_;          // per object: the hand is inside, its force is off
