@@ -12,6 +12,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 namespace hapto {
@@ -76,6 +77,41 @@ void refuse_duplicate_keys(const YAML::Node& node, const std::string& file,
     }
     refuse_duplicate_keys(kv.second, file, field);
   }
+}
+
+// the events of a document, of which only where it starts is kept
+class DocumentStart : public YAML::EventHandler {
+ public:
+  YAML::Mark mark = YAML::Mark::null_mark();
+  void OnDocumentStart(const YAML::Mark& m) override { mark = m; }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+};
+
+// YAML::Load reads the first document and ignores the rest: a second one is refused. The
+// parser is asked for two documents only (yaml-cpp 0.7's LoadAll loops without end on a
+// stray '}', found by fuzz_scene)
+void refuse_second_document(const std::string& text, const std::string& file) {
+  std::istringstream in(text);
+  YAML::Parser parser(in);
+  DocumentStart second;
+  try {
+    if (!parser.HandleNextDocument(second) || !parser.HandleNextDocument(second)) return;
+  } catch (const YAML::Exception& e) {
+    throw InputError(file, e.mark.line + 1, e.mark.column + 1, "", "YAML syntax error: " + e.msg);
+  }
+  const YAML::Mark& m = second.mark;
+  throw InputError(file, m.is_null() ? 0 : m.line + 1, m.is_null() ? 0 : m.column + 1, "",
+                   "a second YAML document: the file must hold one");
 }
 
 }  // namespace
@@ -182,23 +218,18 @@ MapReader MapReader::from_file(const std::string& path) {
 
 MapReader MapReader::from_text(const std::string& text, const std::string& file_name) {
   // parse; yaml-cpp marks are 0-based
-  std::vector<YAML::Node> documents;
+  YAML::Node root;
   try {
-    documents = YAML::LoadAll(text);
+    root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     throw InputError(file_name, e.mark.line + 1, e.mark.column + 1, "",
                      "YAML syntax error: " + e.msg);
   }
-  if (documents.size() > 1) {
-    const YAML::Mark m = documents[1].Mark();
-    throw InputError(file_name, m.is_null() ? 0 : m.line + 1, m.is_null() ? 0 : m.column + 1, "",
-                     "a second YAML document: the file must hold one");
-  }
-  const YAML::Node root = documents.empty() ? YAML::Node() : documents.front();
   refuse_duplicate_keys(root, file_name, "");
   if (!root.IsMap()) {
     throw InputError(file_name, 1, 1, "", "expected a YAML map at the top level");
   }
+  refuse_second_document(text, file_name);
   return MapReader(std::make_shared<const YAML::Node>(root), file_name, "");
 }
 

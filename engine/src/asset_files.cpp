@@ -52,6 +52,9 @@ class CheckedIoSystem : public Assimp::DefaultIOSystem {
   }
 
   Assimp::IOStream* Open(const char* file, const char* mode) override {
+    // a missing file is no refusal: assimp probes optional ones (an .md5anim beside an
+    // .md5mesh) and says itself when a needed one is missing
+    if (!Exists(file)) return nullptr;
     try {
       if (mode == nullptr || std::string(mode).find_first_of("wa+") != std::string::npos) {
         throw InputError(file, 0, 0, "", "assimp may only read files");
@@ -59,7 +62,7 @@ class CheckedIoSystem : public Assimp::DefaultIOSystem {
       if (!lies_under(root_, file)) {
         throw InputError(
             file, 0, 0, "",
-            "outside the asset root " + root_ + ": a mesh may reference only " + "files under it");
+            "outside the asset root " + root_ + ": a mesh may reference only files under it");
       }
       InputFile f = open_input_file(file, kMaxMeshFileBytes, "mesh file");
       auto* stream = new CheckedStream(f.get(), file);

@@ -190,7 +190,7 @@ TEST(InputFiles, ASceneKeyGivenTwiceOrASecondDocumentIsRefused) {
   const std::string two = write(dir / "two.yaml", wall + "---\nname: other\n");
   r = run("scene check " + two);
   EXPECT_EQ(r.status, 3) << r.out;
-  EXPECT_NE(r.out.find(two + ":13:1: a second YAML document"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(two + ":12:1: a second YAML document"), std::string::npos) << r.out;
   fs::remove_all(dir);
 }
 

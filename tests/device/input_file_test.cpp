@@ -5,7 +5,8 @@
 // naming the path, without blocking and without reading them; a regular file within the
 // limit reads whole. A key given twice in any map of a YAML file (scenes and device models
 // go through MapReader::from_text) is refused at the second, with the first's line; so is
-// a second YAML document.
+// a second YAML document, and the input on which yaml-cpp's LoadAll never returned is
+// refused at once.
 #include <fcntl.h>
 #include <unistd.h>
 
@@ -94,7 +95,12 @@ TEST(YamlInput, AKeyGivenTwiceIsRefusedAtTheSecond) {
 
 TEST(YamlInput, ASecondDocumentIsRefused) {
   EXPECT_EQ(yaml_refusal("a: 1\n---\na: 2\n"),
-            "x.yaml:3:1: a second YAML document: the file must hold one");
+            "x.yaml:2:1: a second YAML document: the file must hold one");
+  // found by fuzz_scene: yaml-cpp's LoadAll never returned on this (a stray '}' after the
+  // first document), filling memory; the parser is asked for two documents only
+  const std::string endless = read_text_file(
+      std::string(HAPTO_SOURCE_DIR) + "/fuzz/corpus/fuzz_scene/regress_loadall_endless.yaml");
+  EXPECT_NE(yaml_refusal(endless), "");
   // one document, with its start and end markers, reads
   EXPECT_EQ(yaml_refusal("---\na: 1\n...\n"), "");
 }
