@@ -19,14 +19,19 @@ add_library(hapto_fuzz_code STATIC
   ${PROJECT_SOURCE_DIR}/device/src/yaml_reader.cpp
   ${PROJECT_SOURCE_DIR}/device/src/protocol.cpp
   ${PROJECT_SOURCE_DIR}/engine/src/scene_io.cpp
+  ${PROJECT_SOURCE_DIR}/engine/src/asset_files.cpp
   ${PROJECT_SOURCE_DIR}/engine/src/mesh_import.cpp
   ${PROJECT_SOURCE_DIR}/engine/src/mesh_import_clean.cpp
+  ${PROJECT_SOURCE_DIR}/engine/src/mesh_import_gltf.cpp
   ${PROJECT_SOURCE_DIR}/engine/src/mesh_import_ply.cpp
   ${PROJECT_SOURCE_DIR}/engine/src/mesh_import_stl.cpp
-  ${PROJECT_SOURCE_DIR}/engine/src/triangle_mesh.cpp)
+  ${PROJECT_SOURCE_DIR}/engine/src/texture_check.cpp
+  ${PROJECT_SOURCE_DIR}/engine/src/triangle_mesh.cpp
+  ${PROJECT_SOURCE_DIR}/render/src/image.cpp)
 target_include_directories(hapto_fuzz_code PUBLIC ${PROJECT_SOURCE_DIR}/device/include
-                                                  ${PROJECT_SOURCE_DIR}/engine/include)
-target_link_libraries(hapto_fuzz_code PUBLIC Eigen3::Eigen PRIVATE yaml-cpp assimp::assimp)
+                                                  ${PROJECT_SOURCE_DIR}/engine/include
+                                                  ${PROJECT_SOURCE_DIR}/render/include)
+target_link_libraries(hapto_fuzz_code PUBLIC Eigen3::Eigen PRIVATE yaml-cpp assimp::assimp PNG::PNG)
 hapto_warnings(hapto_fuzz_code)
 
 function(hapto_fuzzer name)
@@ -40,6 +45,9 @@ endfunction()
 # parse_scene_text on the input
 hapto_fuzzer(fuzz_scene fuzz_scene.cpp)
 # import_mesh (readers + cleaning) on a temporary file; the first byte picks the extension
+# (glTF among them: the node graph check)
 hapto_fuzzer(fuzz_mesh_import fuzz_mesh_import.cpp)
+# the texture path: the PNG header check, then decoding what it accepts
+hapto_fuzzer(fuzz_texture fuzz_texture.cpp)
 # the serial frame Decoder, in chunks, with its invariants checked
 hapto_fuzzer(fuzz_serial fuzz_serial.cpp)

@@ -1,8 +1,8 @@
 // fuzz_mesh_import.cpp: import_mesh (the readers, the checks and clean_mesh) on arbitrary
 // bytes written to a temporary file.
 //
-// The first byte picks the file's extension (its value modulo the table's size, so the
-// digits '0'..'5' pick obj, stl, ply, off, glb, dae); the rest is the file. Expected
+// The first byte picks the file's extension (its value less '0', modulo the table's size:
+// the digits '0'..'6' pick obj, stl, ply, off, glb, dae, gltf); the rest is the file. Expected
 // outcome for bad input: hapto::InputError. Anything else (a crash, another exception
 // escaping, a leak, a timeout, an allocation above the fuzzer's limit) is a finding.
 #include <unistd.h>
@@ -19,8 +19,10 @@
 
 namespace {
 
-// our readers (PLY, binary STL) and assimp's (OBJ, ASCII STL, OFF, glTF binary, COLLADA)
-constexpr std::array<const char*, 6> kExtensions = {".obj", ".stl", ".ply", ".off", ".glb", ".dae"};
+// our readers (PLY, binary STL) and assimp's (OBJ, ASCII STL, OFF, glTF binary, COLLADA,
+// glTF, whose node graph is checked first)
+constexpr std::array<const char*, 7> kExtensions = {".obj", ".stl", ".ply", ".off",
+                                                    ".glb", ".dae", ".gltf"};
 
 // one scratch file per extension and process, removed at exit
 struct Scratch {
@@ -47,7 +49,9 @@ std::string write_input(const char* extension, const std::uint8_t* data, std::si
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size == 0) return 0;
-  const char* extension = kExtensions[data[0] % kExtensions.size()];
+  // counted from '0', so that a seed's name (its first byte) says its extension
+  const auto pick = static_cast<std::uint8_t>(data[0] - '0');
+  const char* extension = kExtensions[pick % kExtensions.size()];
   const std::string path = write_input(extension, data + 1, size - 1);
   try {
     hapto::engine::MeshCleanReport report;
