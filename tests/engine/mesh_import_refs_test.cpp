@@ -93,6 +93,20 @@ TEST(GltfNodeGraph, SharedChildrenCyclesAndChildRootsAreRefusedAtTheReference) {
                             "and 1)"),
             std::string::npos)
       << what;
+  // the same graph as binary glTF: located at the JSON chunk's byte
+  std::string json = gltf(dag_nodes(12), "[0, 1]");
+  json.resize((json.size() + 3) / 4 * 4, ' ');
+  const auto u32 = [](std::size_t v) {
+    std::string b(4, '\0');
+    for (int k = 0; k < 4; ++k) b[static_cast<std::size_t>(k)] = static_cast<char>(v >> (8 * k));
+    return b;
+  };
+  const std::string glb = write(scratch() / "dag.glb", "glTF" + u32(2) + u32(20 + json.size()) +
+                                                           u32(json.size()) + "JSON" + json);
+  what = refusal(glb);
+  EXPECT_NE(what.find(glb + ": nodes[1].children: node 2 has several parents"), std::string::npos)
+      << what;
+  EXPECT_NE(what.find("(byte "), std::string::npos) << what;
   // a cycle: node 1 is node 0's child and its parent
   const std::string cycle =
       write(scratch() / "cycle.gltf",
