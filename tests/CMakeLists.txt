@@ -33,6 +33,9 @@ hapto_test(cli_tests
   cli/run_test.cpp
   cli/scene_check_test.cpp)
 add_dependencies(cli_tests hapto)
+if(TARGET hapto-emulator)  # InputFiles.* runs it too
+  add_dependencies(cli_tests hapto-emulator)
+endif()
 
 # the install tree works for another CMake project: install, then configure and build a
 # tiny consumer against it

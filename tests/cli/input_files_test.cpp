@@ -60,6 +60,13 @@ TEST(InputFiles, DevicesAndFifosGivenToHaptoAreRefusedAtOnce) {
           (dir / "out").string());
   EXPECT_EQ(r.status, 3) << r.out;
   EXPECT_NE(r.out.find("/dev/zero: the file is a character device"), std::string::npos) << r.out;
+  // the firmware emulator reads its model through the same check (built with the serial link)
+  const std::string emulator = std::string(HAPTO_BINARY_DIR) + "/bin/hapto-emulator";
+  if (fs::exists(emulator)) {
+    r = hapto_test::run_shell(emulator + " --model /dev/zero 2>&1");
+    EXPECT_EQ(r.status, 3) << r.out;
+    EXPECT_NE(r.out.find("/dev/zero: the file is a character device"), std::string::npos) << r.out;
+  }
   {
     // a FIFO as the scene, with a valid scene waiting in it
     const hapto_test::FifoWriter fifo((dir / "scene.yaml").string(),
