@@ -7,35 +7,30 @@
 // - every fault counter of the loop is in the summary JSON and in the text summary;
 // - FK of joint angles beyond the model's limits is out_of_limits, not a pose;
 // - a hand that starts inside an object is not trapped in it, and the run says so.
-#include <sys/stat.h>
-#include <unistd.h>
-
 #include <fstream>
 #include <string>
 
 #include <gtest/gtest.h>
 
 #include "run_hapto.hpp"
+#include "tests/scratch_dir.hpp"
 
 namespace {
 
 using hapto_test::json_number;
 using hapto_test::run;
 
-// a folder of this test process's own
 std::string scratch(const std::string& name) {
-  const std::string dir =
-      std::string(HAPTO_BINARY_DIR) + "/device-faults-" + std::to_string(getpid()) + "-" + name;
-  mkdir(dir.c_str(), 0755);
-  return dir;
+  return hapto_test::fresh_scratch_dir("device_faults_" + name).string();
 }
 
 TEST(RunHealth, ADeviceThatNeverAnswersIsNoGoodRun) {
   // opening /dev/ptmx makes a new pty whose other end nobody holds
   const std::string out = scratch("ptmx");
   const hapto_test::Result r =
-      run("run " HAPTO_SOURCE_DIR "/scenes/wall.yaml --device serial:/dev/ptmx --duration 0.5 --no-frames --out " + out +
-          "/run --json");
+      run("run " HAPTO_SOURCE_DIR
+          "/scenes/wall.yaml --device serial:/dev/ptmx --duration 0.5 --no-frames --out " +
+          out + "/run --json");
   EXPECT_EQ(r.status, 1) << r.out;
   EXPECT_NE(r.out.find("warning: the device faulted on"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("\"device_failed\": true"), std::string::npos) << r.out;

@@ -20,6 +20,7 @@
 #include <gtest/gtest.h>
 
 #include "run_hapto.hpp"
+#include "tests/scratch_dir.hpp"
 
 #include "hapto/engine/recording.hpp"
 
@@ -33,13 +34,7 @@ using hapto_test::run;
 const std::string kScene = std::string(HAPTO_SOURCE_DIR) + "/scenes/default.yaml";
 const std::string kMesh = std::string(HAPTO_SOURCE_DIR) + "/assets/meshes/fandisk.obj";
 
-// a scratch folder of this test, empty
-fs::path scratch(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("hapto_flags_" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+fs::path scratch(const std::string& name) { return hapto_test::fresh_scratch_dir("flags_" + name); }
 
 // refused at once: a value let through would start a run, which the timeout cuts (124)
 void expect_refused(const std::string& args, const std::string& flag, int status = 2) {

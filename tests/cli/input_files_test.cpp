@@ -17,6 +17,7 @@
 
 #include "run_hapto.hpp"
 #include "tests/fifo_writer.hpp"
+#include "tests/scratch_dir.hpp"
 
 namespace {
 
@@ -26,13 +27,8 @@ using hapto_test::run;
 
 const std::string kSource = HAPTO_SOURCE_DIR;
 
-// a fresh scratch folder for one test
 fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("hapto_input_files_" + name + "_" +
-                                                  std::to_string(static_cast<long>(getpid())));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
+  return hapto_test::fresh_scratch_dir("input_files_" + name);
 }
 
 std::string write(const fs::path& path, const std::string& text) {

@@ -14,6 +14,7 @@
 #include <gtest/gtest.h>
 
 #include "run_hapto.hpp"
+#include "tests/scratch_dir.hpp"
 
 namespace {
 
@@ -25,18 +26,9 @@ using hapto_test::run;
 const std::string kScene = std::string(HAPTO_SOURCE_DIR) + "/scenes/default.yaml";
 
 fs::path scratch(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("hapto_outputs_" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
+  return hapto_test::fresh_scratch_dir("outputs_" + name);
 }
-
-std::string read_file(const fs::path& p) {
-  std::ifstream f(p);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
+using hapto_test::read_whole_file;
 
 // the frame_*.png files in dir
 long count_frames(const fs::path& dir) {
@@ -55,13 +47,13 @@ TEST(Outputs, TheRecordingNeverReplacesTheSceneOrAnotherOutput) {
   const fs::path dir = scratch("record");
   fs::copy_file(kScene, dir / "w2.yaml");
   fs::create_symlink(dir / "w2.yaml", dir / "alias.yaml");
-  const std::string scene = read_file(dir / "w2.yaml");
+  const std::string scene = read_whole_file(dir / "w2.yaml");
   for (const fs::path& rec : {dir / "w2.yaml", dir / "alias.yaml", dir / "." / "w2.yaml"}) {
     const Result r = run(kShort + (dir / "w2.yaml").string() + " --record " + rec.string() +
                          " --out " + (dir / "out").string());
     EXPECT_EQ(r.status, 2) << rec << "\n" << r.out;
     EXPECT_NE(r.out.find("--record"), std::string::npos) << r.out;
-    EXPECT_EQ(read_file(dir / "w2.yaml"), scene);
+    EXPECT_EQ(read_whole_file(dir / "w2.yaml"), scene);
   }
   // into the run's own files, spelled directly or through `..`
   for (const char* name : {"summary.json", "trace.csv", "force.png"}) {
@@ -85,7 +77,7 @@ TEST(Outputs, TheRecordingNeverReplacesTheSceneOrAnotherOutput) {
   const Result r = run(kShort + (o / "summary.json").string() + " --force --out " + o.string());
   EXPECT_EQ(r.status, 2) << r.out;
   EXPECT_NE(r.out.find("--out"), std::string::npos) << r.out;
-  EXPECT_EQ(read_file(o / "summary.json"), scene);
+  EXPECT_EQ(read_whole_file(o / "summary.json"), scene);
 }
 
 TEST(Outputs, ForceNeverRemovesAMeshTheSceneReads) {
@@ -118,17 +110,18 @@ TEST(Outputs, AnOutFolderWithFilesIsRefusedUnlessForce) {
     EXPECT_EQ(r.status, 2) << cmd << "\n" << r.out;
     EXPECT_NE(r.out.find("--out"), std::string::npos) << r.out;
     EXPECT_NE(r.out.find("--force"), std::string::npos) << r.out;
-    EXPECT_EQ(read_file(dir / "trace.csv"), "the user's own trace\n");
+    EXPECT_EQ(read_whole_file(dir / "trace.csv"), "the user's own trace\n");
     EXPECT_TRUE(fs::exists(dir / "frames" / "frame_000099.png"));
   }
   // --force: hapto's own names are replaced, the old frame is gone, the notes stay
   const Result r = run("run --duration 0.2 --size 32x32 --force --json --out " + dir.string());
   ASSERT_EQ(r.status, 0) << r.out;
-  EXPECT_EQ(read_file(dir / "trace.csv").rfind("t_s,", 0), 0u);
+  EXPECT_EQ(read_whole_file(dir / "trace.csv").rfind("t_s,", 0), 0u);
   EXPECT_FALSE(fs::exists(dir / "frames" / "frame_000099.png"));
   EXPECT_EQ(count_frames(dir / "frames"), hapto_test::json_number(r.out, "frames_rendered"));
-  EXPECT_EQ(read_file(dir / "notes.txt"), "the user's notes\n");
-  EXPECT_EQ(read_file(dir / "summary.json.tmp"), "the user's, though named like a temporary\n");
+  EXPECT_EQ(read_whole_file(dir / "notes.txt"), "the user's notes\n");
+  EXPECT_EQ(read_whole_file(dir / "summary.json.tmp"),
+            "the user's, though named like a temporary\n");
 }
 
 TEST(Outputs, TheDefaultFolderIsReusedRunAfterRunWithoutMixing) {
@@ -143,7 +136,7 @@ TEST(Outputs, TheDefaultFolderIsReusedRunAfterRunWithoutMixing) {
   ASSERT_EQ(r.status, 0) << r.out;
   EXPECT_EQ(count_frames(out / "frames"), hapto_test::json_number(r.out, "frames_rendered"));
   EXPECT_LT(count_frames(out / "frames"), 15);
-  EXPECT_EQ(read_file(out / "notes.txt"), "kept\n");
+  EXPECT_EQ(read_whole_file(out / "notes.txt"), "kept\n");
   // capture's default folder too
   for (int k = 0; k < 2; ++k) {
     r = run("capture " + kScene + " --frames " + std::to_string(3 - k) + " --size 32x32", in_cwd);
@@ -159,7 +152,7 @@ TEST(Outputs, AFileAtTheRecordPathIsReplacedOnlyWhenItIsARecording) {
       run(kShort + "--record " + (dir / "notes.txt").string() + " --out " + (dir / "a").string());
   EXPECT_EQ(r.status, 2) << r.out;
   EXPECT_NE(r.out.find("--record"), std::string::npos) << r.out;
-  EXPECT_EQ(read_file(dir / "notes.txt"), "not a recording\n");
+  EXPECT_EQ(read_whole_file(dir / "notes.txt"), "not a recording\n");
   const std::string rec = (dir / "run.haptorec").string();
   for (const char* out : {"b", "c"}) {
     r = run(kShort + "--record " + rec + " --out " + (dir / out).string());
@@ -183,7 +176,8 @@ TEST(Outputs, StdoutTheDiskRefusesIsAnErrorForEveryCommand) {
     EXPECT_NE(r.out.find("stdout"), std::string::npos) << cmd << "\n" << r.out;
   }
   // the run's own files are all there
-  EXPECT_NE(read_file(dir / "run" / "summary.json").find("\"physics_steps\""), std::string::npos);
+  EXPECT_NE(read_whole_file(dir / "run" / "summary.json").find("\"physics_steps\""),
+            std::string::npos);
   EXPECT_TRUE(fs::exists(dir / "run" / "trace.csv"));
 }
 

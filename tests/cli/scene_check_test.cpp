@@ -14,6 +14,7 @@
 #include <gtest/gtest.h>
 
 #include "run_hapto.hpp"
+#include "tests/scratch_dir.hpp"
 
 namespace {
 
@@ -22,10 +23,8 @@ using hapto_test::Result;
 using hapto_test::run;
 
 fs::path scratch() {
-  const fs::path dir =
-      fs::temp_directory_path() / ("hapto_scene_check_" + std::to_string(getpid()));
-  fs::create_directories(dir);
-  return dir;
+  static const hapto_test::ScratchDir dir("scene_check");
+  return dir.path;
 }
 
 fs::path write_scene(const std::string& name, const std::string& yaml) {
@@ -34,12 +33,7 @@ fs::path write_scene(const std::string& name, const std::string& yaml) {
   return p;
 }
 
-std::string read_file(const fs::path& p) {
-  std::ifstream f(p);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
+using hapto_test::read_whole_file;
 
 // both commands refuse the scene with exit 3 and "FILE:<located>" followed by `what`
 void expect_refused(const std::string& name, const std::string& yaml, const std::string& located,
@@ -229,7 +223,7 @@ TEST(SceneCheck, EveryDocumentedWarningIsPrinted) {
   const Result r = run("run " + p.string() + " --no-frames --out " + out.string());
   EXPECT_EQ(r.status, 0) << r.out;
   expect_all(r.out, "run");
-  const std::string summary = read_file(out / "summary.json");
+  const std::string summary = read_whole_file(out / "summary.json");
   ASSERT_NE(summary.find("\"warnings\": ["), std::string::npos) << summary;
   expect_all(summary.substr(summary.find("\"warnings\": [")), "summary.json");
 }

@@ -17,6 +17,7 @@
 #include "hapto/device/yaml_reader.hpp"
 #include "hapto/engine/mesh_import.hpp"
 #include "tests/fifo_writer.hpp"
+#include "tests/scratch_dir.hpp"
 
 namespace hapto::engine {
 namespace {
@@ -24,19 +25,10 @@ namespace {
 namespace fs = std::filesystem;
 
 // a scratch folder of this process (with a sub-folder as an asset root), removed at exit
-struct Scratch {
-  fs::path dir = fs::temp_directory_path() /
-                 ("hapto_mesh_refs_test_" + std::to_string(static_cast<long>(getpid())));
-  Scratch() { fs::create_directories(dir / "root"); }
-  ~Scratch() {
-    std::error_code ec;
-    fs::remove_all(dir, ec);
-  }
-};
-
 fs::path scratch() {
-  static const Scratch s;
-  return s.dir;
+  static const hapto_test::ScratchDir s("mesh_refs_test");
+  fs::create_directories(s.path / "root");
+  return s.path;
 }
 
 std::string write(const fs::path& path, const std::string& text) {

@@ -20,26 +20,17 @@
 
 #include "hapto/device/yaml_reader.hpp"
 #include "hapto/engine/mesh_import.hpp"
+#include "tests/scratch_dir.hpp"
 
 namespace hapto::engine {
 namespace {
 
 namespace fs = std::filesystem;
 
-// a scratch folder of this process, removed at exit
-struct Scratch {
-  fs::path dir = fs::temp_directory_path() /
-                 ("hapto_mesh_import_test_" + std::to_string(static_cast<long>(getpid())));
-  Scratch() { fs::create_directories(dir); }
-  ~Scratch() {
-    std::error_code ec;
-    fs::remove_all(dir, ec);
-  }
-};
-
+// a file in a scratch folder of this process, removed at exit
 std::string scratch(const std::string& name) {
-  static const Scratch s;
-  return (s.dir / name).string();
+  static const hapto_test::ScratchDir s("mesh_import_test");
+  return (s.path / name).string();
 }
 
 std::string write(const std::string& name, const std::string& bytes) {
