@@ -107,9 +107,38 @@ int wait_for(pid_t pid, double seconds) {
   return -1;
 }
 
+// the first file in dir whose name starts with prefix, waiting up to 10 s for it
+fs::path wait_for_file(const fs::path& dir, const std::string& prefix) {
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  while (std::chrono::steady_clock::now() < until) {
+    for (const fs::directory_entry& e : fs::directory_iterator(dir)) {
+      if (e.path().filename().string().rfind(prefix, 0) == 0) return e.path();
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return {};
+}
+
+// readiness: the ticks the recording under way in dir (named prefix...) holds, waiting up
+// to 60 s for at least n of them (a loaded machine starts a run slowly)
+std::size_t wait_for_recorded_ticks(const fs::path& dir, const std::string& prefix, std::size_t n) {
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  std::size_t ticks = 0;
+  while (ticks < n && std::chrono::steady_clock::now() < until) {
+    const fs::path tmp = wait_for_file(dir, prefix);
+    try {
+      if (!tmp.empty()) ticks = hapto::engine::read_recording(tmp.string()).ticks.size();
+    } catch (const std::exception&) {
+      // (its header not written yet)
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return ticks;
+}
+
 TEST(MainJob, SignalsStopARealTimeRunCleanlyAtRandomMoments) {
   std::mt19937 rng(20261213);
-  std::uniform_real_distribution<double> when(0.3, 1.5);
+  std::uniform_real_distribution<double> when(0.0, 1.2);  // after the run is under way
   int k = 0;
   for (int sig : {SIGINT, SIGTERM, SIGHUP, SIGPIPE}) {
     const fs::path dir = fs::temp_directory_path() / ("hapto_run_signal_" + std::to_string(k++));
@@ -119,6 +148,9 @@ TEST(MainJob, SignalsStopARealTimeRunCleanlyAtRandomMoments) {
     const pid_t pid = spawn({"run", "--realtime", "--duration", "60", "--no-frames", "--out",
                              dir.string(), "--record", rec});
     ASSERT_GT(pid, 0);
+    // the signal at a random moment of the run itself: after its first 150 recorded ticks
+    // (not of the process's start-up, which a loaded machine stretches)
+    ASSERT_GE(wait_for_recorded_ticks(dir, "run.haptorec.", 150), 150u) << "signal " << sig;
     const double delay = when(rng);
     std::this_thread::sleep_for(std::chrono::duration<double>(delay));
     kill(pid, sig);
@@ -142,18 +174,6 @@ TEST(MainJob, SignalsStopARealTimeRunCleanlyAtRandomMoments) {
     // and the CLI says so too
     EXPECT_EQ(run("replay " + rec).status, 0);
   }
-}
-
-// the first file in dir whose name starts with prefix, waiting up to 10 s for it
-fs::path wait_for_file(const fs::path& dir, const std::string& prefix) {
-  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(10);
-  while (std::chrono::steady_clock::now() < until) {
-    for (const fs::directory_entry& e : fs::directory_iterator(dir)) {
-      if (e.path().filename().string().rfind(prefix, 0) == 0) return e.path();
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  return {};
 }
 
 TEST(MainJob, ARecordingIsWrittenUnderATemporaryNameUntilTheRunEnds) {
