@@ -44,6 +44,16 @@ void BM_ForwardKinematics(benchmark::State& state) {
 }
 BENCHMARK(BM_ForwardKinematics);
 
+// the haptic tick's FK: the joint-limit check in front of it (issue 20)
+void BM_ForwardKinematicsWithLimits(benchmark::State& state) {
+  std::size_t k = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(
+        forward_kinematics(model().geometry, poses().alpha[k++ & 63], model().limits));
+  }
+}
+BENCHMARK(BM_ForwardKinematicsWithLimits);
+
 void BM_InverseKinematics(benchmark::State& state) {
   std::size_t k = 0;
   for (auto _ : state) {
