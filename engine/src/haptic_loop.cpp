@@ -250,9 +250,13 @@ bool HapticLoop::sample_faulted(bool read_ok) noexcept {
   return true;
 }
 
-void HapticLoop::place_proxy(const Eigen::Vector3d& p_W) noexcept {
+void HapticLoop::restart_proxy_at(const Eigen::Vector3d& p_W) noexcept {
   proxy_ = ProxyState{};
   proxy_.position = p_W;
+}
+
+void HapticLoop::place_proxy(const Eigen::Vector3d& p_W) noexcept {
+  restart_proxy_at(p_W);
   proxy_placed_ = true;
   // a hand inside an object would meet its surface from within and be pulled back in:
   // that object is not felt until the hand is out of it
@@ -280,10 +284,7 @@ void HapticLoop::release_objects_left(const Eigen::Vector3d& p_W) noexcept {
     world_.set_enabled(o, true);
     // a free proxy was last at the hand, maybe still inside: it starts again at the hand,
     // outside, so its first move does not meet the surface from within
-    if (proxy_.plane_count == 0) {
-      proxy_ = ProxyState{};
-      proxy_.position = p_W;
-    }
+    if (proxy_.plane_count == 0) restart_proxy_at(p_W);
   }
 }
 

@@ -87,6 +87,20 @@ TEST(EngineLink, CorruptFramesAreDroppedAndNothingNonFiniteIsSent) {
   EXPECT_TRUE(run.last_sent.tau.allFinite());
 }
 
+// where a `hapto run` of this test process writes (a folder it may create)
+std::filesystem::path run_out_dir(const std::string& name) {
+  return std::filesystem::temp_directory_path() /
+         ("hapto_run_" + name + "_" + std::to_string(getpid()));
+}
+
+// `hapto run scenes/wall.yaml --device serial:PTY` on the emulator for seconds, --json
+hapto_test::Result hapto_run_wall_scene(const Emulator& emu, double seconds,
+                                        const std::filesystem::path& out) {
+  return hapto_test::run("run " HAPTO_SOURCE_DIR "/scenes/wall.yaml --device serial:" + emu.path() +
+                         " --duration " + std::to_string(seconds) + " --no-frames --json --out " +
+                         out.string());
+}
+
 //   hapto run scenes/wall.yaml --device serial:PTY  <== pty ==>  hapto-emulator
 // Expected properties: exit 0, a real-time run (the serial device forces it) at the
 // scene's 1 kHz, device faults only from the odd late frame, nothing non-finite, the
@@ -96,11 +110,8 @@ TEST(EngineLink, HaptoRunDrivesTheEmulatorOverTheSerialLink) {
   // processes' threads stall for tens of milliseconds under a parallel ctest, and each
   // such stall would trip it; what trips it is tested in serial_test.cpp)
   Emulator emu({"--watchdog-ms", "1000"});
-  const std::filesystem::path out =
-      std::filesystem::temp_directory_path() / ("hapto_run_serial_" + std::to_string(getpid()));
-  const hapto_test::Result r =
-      hapto_test::run("run " HAPTO_SOURCE_DIR "/scenes/wall.yaml --device serial:" + emu.path() +
-                      " --duration 1 --no-frames --json --out " + out.string());
+  const std::filesystem::path out = run_out_dir("serial");
+  const hapto_test::Result r = hapto_run_wall_scene(emu, 1.0, out);
   ASSERT_EQ(r.status, 0) << r.out;
   EXPECT_NE(r.out.find("\"mode\": \"realtime\""), std::string::npos) << r.out;
   EXPECT_GT(hapto_test::json_number(r.out, "ticks"), 600.0);  // of ~1000: sanitizer margin
@@ -153,11 +164,8 @@ double above_fade_in(const std::filesystem::path& trace_csv, double t_after, dou
 TEST(EngineLink, HaptoRunDrivesTheEmulatorThroughAStallAndTheForceFadesBackIn) {
   Emulator emu(
       {"--watchdog-ms", "1000", "--hand", "300", "--stall-after-ms", "200", "--stall-ms", "600"});
-  const std::filesystem::path out =
-      std::filesystem::temp_directory_path() / ("hapto_run_stall_" + std::to_string(getpid()));
-  const hapto_test::Result r =
-      hapto_test::run("run " HAPTO_SOURCE_DIR "/scenes/wall.yaml --device serial:" + emu.path() +
-                      " --duration 2 --no-frames --json --out " + out.string());
+  const std::filesystem::path out = run_out_dir("stall");
+  const hapto_test::Result r = hapto_run_wall_scene(emu, 2.0, out);
   ASSERT_EQ(r.status, 0) << r.out;
   ASSERT_GT(hapto_test::json_number(r.out, "device_faults"), 300.0) << r.out;  // the stall
   EXPECT_GT(hapto_test::json_number(r.out, "max_force_n"), 3.0) << r.out;      // it came back

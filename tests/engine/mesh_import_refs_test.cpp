@@ -16,6 +16,7 @@
 
 #include "hapto/device/yaml_reader.hpp"
 #include "hapto/engine/mesh_import.hpp"
+#include "tests/engine/mesh_refusal.hpp"
 #include "tests/fifo_writer.hpp"
 #include "tests/scratch_dir.hpp"
 
@@ -36,15 +37,7 @@ std::string write(const fs::path& path, const std::string& text) {
   return path.string();
 }
 
-// the message of the InputError import_mesh throws ("" when it loads)
-std::string refusal(const std::string& path) {
-  try {
-    import_mesh(path);
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
+using test_support::refusal;
 
 // one triangle (0,0,0) (1,0,0) (0,1,0) as 36 bytes of float positions, base64
 const std::string kTriangleBase64 = "AAAAAAAAAAAAAAAAAACAPwAAAAAAAAAAAAAAAAAAgD8AAAAA";

@@ -20,6 +20,7 @@
 
 #include "hapto/device/yaml_reader.hpp"
 #include "hapto/engine/mesh_import.hpp"
+#include "tests/engine/mesh_refusal.hpp"
 #include "tests/scratch_dir.hpp"
 
 namespace hapto::engine {
@@ -48,15 +49,7 @@ std::string bytes(T v, bool big = false) {
   return s;
 }
 
-// the message of the InputError import_mesh throws ("" when it loads)
-std::string refusal(const std::string& path) {
-  try {
-    import_mesh(path);
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
+using test_support::refusal;
 
 const std::string kSquareHeader =
     "element vertex 4\nproperty float x\nproperty float y\nproperty float z\n";

@@ -153,7 +153,7 @@ class HapticLoop {
   void reset_proxy() noexcept { proxy_placed_ = false; }
   // the device time of the latest tick, safe to read from any thread while it runs [s]
   double device_time_now() const noexcept { return t_now_.load(std::memory_order_relaxed); }
-  // device time of the first tick (-1 before it) [s]
+  // device time of the first tick the device served (-1 before it) [s]
   double first_tick_time() const noexcept { return t_start_; }
   const ProxyState& proxy() const noexcept { return proxy_; }
   const RealtimeReport& realtime() const noexcept { return rt_; }
@@ -180,6 +180,8 @@ class HapticLoop {
   // the faults of a sample before any force: a failed read, a fault bit, angles or rates
   // beyond the limits; counts them and returns true when the tick must send zero
   bool sample_faulted(bool read_ok) noexcept;
+  // a free proxy at the hand, with no constraint planes
+  void restart_proxy_at(const Eigen::Vector3d& p_W) noexcept;
   // the proxy at the hand, with every object the hand is inside turned off
   void place_proxy(const Eigen::Vector3d& p_W) noexcept;
   // turns an object the hand started inside back on once the hand is out of it
