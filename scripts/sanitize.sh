@@ -38,8 +38,9 @@ case "$kind" in
     # emulator's 1 kHz stream and `hapto run` over it, whose threads the other serial and
     # engine-link tests run), a second run of the same parallel gravity experiment, and the
     # minute of simulated time of the grasped body (the other dual-rate tests run the same
-    # threads)
-    exclude="install_consumer|ThreadKeeps|RealTimeRun|StreamsAt1kHz|HaptoRunDrives|GravityExperiment\\.Fig10|GraspedBodyEnergy"
+    # threads), and the static-force experiment (three minutes under TSan; the gravity
+    # experiment runs the same parallel_for workers)
+    exclude="install_consumer|ThreadKeeps|RealTimeRun|StreamsAt1kHz|HaptoRunDrives|GravityExperiment\\.Fig10|GraspedBodyEnergy|StaticExperiment"
     # races inside Mesa's llvmpipe (not instrumented) are not ours (scripts/tsan.supp)
     export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$PWD/scripts/tsan.supp"
     ;;

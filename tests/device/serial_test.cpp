@@ -596,7 +596,9 @@ TEST(SerialDevice, ReadSendAndTheDecoderAllocateNothing) {
   link.dev.set_state_observer(nullptr, nullptr);
   const Eigen::Vector3d ac = centre_alpha();
   std::uint64_t during = 0;
-  ASSERT_TRUE(link.every_ms(10.0, [&](int k) {
+  // until 200 more frames have arrived (however slow the emulator runs), at least 200 ticks
+  const std::uint64_t frames_before = link.dev.counters().frames_ok;
+  ASSERT_TRUE(link.every_ms(30.0, [&](int k) {
     std::uint64_t before = t_allocations;
     link.dev.read(link.sample);
     during += t_allocations - before;
@@ -604,10 +606,9 @@ TEST(SerialDevice, ReadSendAndTheDecoderAllocateNothing) {
     before = t_allocations;
     link.dev.write(c);
     during += t_allocations - before;
-    return k < 200;
+    return k < 200 || link.dev.counters().frames_ok < frames_before + 200;
   }));
   EXPECT_EQ(during, 0u);
-  EXPECT_GT(link.dev.counters().frames_ok, 100u);
 
   // the decoder in memory: frames, garbage, errors
   Decoder dec;
