@@ -1,11 +1,11 @@
 // device_bench.cpp: per-call cost of the kinematics and gravity stages of the haptic tick.
 #include <benchmark/benchmark.h>
 
-#include "hapto/device/gravity.hpp"
-#include "hapto/device/kinematics.hpp"
-#include "hapto/device/model_io.hpp"
-#include "hapto/device/reference_model.hpp"
-#include "hapto/device/sim_device.hpp"
+#include "hapto/device/model/gravity.hpp"
+#include "hapto/device/model/kinematics.hpp"
+#include "hapto/device/model/model_io.hpp"
+#include "hapto/device/model/reference_model.hpp"
+#include "hapto/device/sim/sim_device.hpp"
 
 namespace {
 

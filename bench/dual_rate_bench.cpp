@@ -18,13 +18,13 @@
 #include <string>
 
 #include "cli/run_command.hpp"
-#include "cli/scene_frames.hpp"
-#include "cli/scene_run.hpp"
-#include "hapto/device/clock.hpp"
-#include "hapto/device/kinematics.hpp"
-#include "hapto/device/model_io.hpp"
-#include "hapto/device/sim_device.hpp"
-#include "hapto/engine/engine.hpp"
+#include "hapto/core/clock.hpp"
+#include "hapto/device/model/kinematics.hpp"
+#include "hapto/device/model/model_io.hpp"
+#include "hapto/device/sim/sim_device.hpp"
+#include "hapto/engine/runtime/engine.hpp"
+#include "hapto/engine/scene/scene_device.hpp"
+#include "hapto/view/scene_frames.hpp"
 
 namespace {
 
@@ -41,7 +41,7 @@ engine::SceneModel default_scene() {
 class PathDevice final : public device::Device {
  public:
   explicit PathDevice(const engine::RunDef& run)
-      : Device(device::default_device_model()), hand_(cli::scripted_hand(run)) {}
+      : Device(device::default_device_model()), hand_(engine::scripted_hand(run)) {}
   void open() override { t0_ = monotonic_seconds(); }
   void close() noexcept override {}
   bool is_open() const noexcept override { return true; }
@@ -78,9 +78,9 @@ void BM_HapticTickRealTime(benchmark::State& state) {
     def.physics_enabled = others;
     def.frame_rate_hz = others ? 30.0 : 0.0;
     engine::Engine eng(scene, dev, def);
-    cli::SceneFramesDef fd;
+    view::SceneFramesDef fd;
     fd.folder = (std::filesystem::temp_directory_path() / "hapto_bench_frames").string();
-    cli::SceneFrames frames(scene, fd);
+    view::SceneFrames frames(scene, fd);
     if (others) {
       eng.set_frame_sink([&frames](const engine::FrameInput& in) { frames.frame(in); });
       eng.set_frame_thread_end([&frames] { frames.finish(); });
@@ -164,11 +164,11 @@ void BM_Soak(benchmark::State& state) {
     PathDevice dev(run);
     dev.open();
     engine::Engine eng(scene, dev, engine::engine_def_for(scene));
-    cli::SceneFramesDef fd;
+    view::SceneFramesDef fd;
     fd.folder = (std::filesystem::temp_directory_path() / "hapto_soak_frames").string();
     fd.width = 320;
     fd.height = 240;
-    cli::SceneFrames frames(scene, fd);
+    view::SceneFrames frames(scene, fd);
     eng.set_frame_sink([&frames](const engine::FrameInput& in) { frames.frame(in); });
     eng.set_frame_thread_end([&frames] { frames.finish(); });
     eng.start();

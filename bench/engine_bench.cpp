@@ -11,16 +11,17 @@
 #include <filesystem>
 #include <thread>
 
-#include "hapto/device/model_io.hpp"
-#include "hapto/device/sim_device.hpp"
-#include "hapto/engine/haptic_loop.hpp"
-#include "hapto/engine/mesh_bvh.hpp"
-#include "hapto/engine/mesh_import.hpp"
-#include "hapto/engine/touch_probe.hpp"
+#include "hapto/device/model/model_io.hpp"
+#include "hapto/device/sim/sim_device.hpp"
+#include "hapto/engine/geometry/mesh_bvh.hpp"
+#include "hapto/engine/haptics/haptic_loop.hpp"
+#include "hapto/engine/scene/mesh_import.hpp"
+#include "hapto/lab/touch_probe.hpp"
 
 namespace {
 
 using namespace hapto::engine;
+using namespace hapto::lab;
 
 void report(benchmark::State& state, const TouchResult& r) {
   state.counters["triangles"] = static_cast<double>(r.triangles);

@@ -18,8 +18,8 @@
 #include <numbers>
 #include <string>
 
-#include "hapto/engine/mesh_bvh.hpp"
-#include "hapto/engine/mesh_import.hpp"
+#include "hapto/engine/geometry/mesh_bvh.hpp"
+#include "hapto/engine/scene/mesh_import.hpp"
 
 namespace {
 

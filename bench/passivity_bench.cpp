@@ -7,18 +7,18 @@
 // Goals: a boundary under 1 s, the 20 x 20 map under 30 s on this machine's two cores.
 #include <benchmark/benchmark.h>
 
-#include "hapto/device/model_io.hpp"
-#include "hapto/engine/passivity_device.hpp"
-#include "hapto/engine/passivity_exact.hpp"
-#include "hapto/engine/passivity_search.hpp"
-#include "hapto/engine/passivity_sweep.hpp"
+#include "hapto/device/model/model_io.hpp"
+#include "hapto/lab/passivity_device.hpp"
+#include "hapto/lab/passivity_exact.hpp"
+#include "hapto/lab/passivity_search.hpp"
+#include "hapto/lab/passivity_sweep.hpp"
 
 namespace {
 
-namespace pv = hapto::engine::passivity;
+namespace pv = hapto::lab::passivity;
 
-pv::PlantDef plant(double coulomb = 0.0) {
-  pv::PlantDef p;
+pv::AxisPlantDef plant(double coulomb = 0.0) {
+  pv::AxisPlantDef p;
   p.mass_kg = 0.1;
   p.damping_n_s_per_m = 1.0;
   p.coulomb_n = coulomb;
@@ -45,7 +45,7 @@ BENCHMARK(BM_PassiveBoundary)->Unit(benchmark::kMillisecond);
 void BM_KbMap20x20(benchmark::State& state) {
   pv::MapDef map;
   map.threads = static_cast<int>(state.range(0));
-  const pv::PlantDef p = plant(state.range(1) != 0 ? 0.05 : 0.0);
+  const pv::AxisPlantDef p = plant(state.range(1) != 0 ? 0.05 : 0.0);
   int runs = 0;
   for (auto _ : state) runs = pv::sweep_k_b(p, pv::RenderDef{}, pv::ContactRunDef{}, map).runs;
   state.counters["contact_runs"] = runs;

@@ -26,11 +26,11 @@
 
 #include <benchmark/benchmark.h>
 
-#include "hapto/device/clock.hpp"
-#include "hapto/device/kinematics.hpp"
-#include "hapto/device/model_io.hpp"
-#include "hapto/device/reference_dynamics.hpp"
-#include "hapto/device/serial_device.hpp"
+#include "hapto/core/clock.hpp"
+#include "hapto/device/model/kinematics.hpp"
+#include "hapto/device/model/model_io.hpp"
+#include "hapto/device/model/reference_dynamics.hpp"
+#include "hapto/device/serial/serial_device.hpp"
 
 extern char** environ;
 

@@ -12,7 +12,6 @@ add_library(hapto_cli STATIC
   args.cpp
   capture_command.cpp
   device_commands.cpp
-  display_import.cpp
   eval_commands.cpp
   main_job.cpp
   passivity_command.cpp
@@ -20,18 +19,11 @@ add_library(hapto_cli STATIC
   run_command.cpp
   run_health.cpp
   run_trace.cpp
-  scene_frames.cpp
-  plot_map.cpp
   scene_commands.cpp
-  scene_run.cpp
   touch_command.cpp
-  plot.cpp
   report_files.cpp)
 target_include_directories(hapto_cli PUBLIC ${PROJECT_SOURCE_DIR})
-find_package(meshoptimizer REQUIRED)
-find_package(assimp REQUIRED)
-target_link_libraries(hapto_cli PRIVATE meshoptimizer::meshoptimizer assimp::assimp)
-target_link_libraries(hapto_cli PUBLIC hapto::device hapto::engine hapto::png hapto::render)
+target_link_libraries(hapto_cli PUBLIC hapto::view hapto::lab)
 hapto_warnings(hapto_cli)
 
 add_executable(hapto main.cpp)

@@ -6,7 +6,7 @@
 #include <cstdio>
 #include <sstream>
 
-#include "hapto/device/yaml_reader.hpp"
+#include "hapto/core/yaml_reader.hpp"
 
 namespace hapto::cli {
 

@@ -9,12 +9,12 @@
 #include "cli/args.hpp"
 #include "cli/json.hpp"
 #include "cli/report_files.hpp"
-#include "cli/scene_run.hpp"
 #include "hapto/render/egl_context.hpp"
 #include "hapto/render/frame_capture.hpp"
 #include "hapto/render/frame_writer.hpp"
 #include "hapto/render/renderer.hpp"
 #include "hapto/render/video.hpp"
+#include "hapto/view/scene_run.hpp"
 
 namespace hapto::cli {
 
@@ -57,8 +57,8 @@ int run_capture_command(const std::vector<std::string>& argv) {
   // the scene and its run
   const engine::SceneModel scene = engine::load_scene(args.positional()[0]);
   const double fps = args.number("--fps", scene.def.run.frame_rate_hz, 1.0, 1000.0);
-  SceneRun run(scene);
-  const render::RenderModel model(render_model_for(scene));
+  view::SceneRun run(scene);
+  const render::RenderModel model(view::render_model_for(scene));
   const int camera = args.has("--camera") ? camera_of(model, args.text("--camera")) : 0;
   const std::string out = prepare_out_dir(args, "hapto-out/capture", {"frame_*.png", "frames.mp4"},
                                           scene_inputs(scene, true))

@@ -8,10 +8,10 @@
 #include "cli/args.hpp"
 #include "cli/json.hpp"
 #include "cli/report_files.hpp"
-#include "hapto/device/kinematics.hpp"
-#include "hapto/device/model_io.hpp"
-#include "hapto/device/report.hpp"
-#include "hapto/device/wrist.hpp"
+#include "hapto/device/model/kinematics.hpp"
+#include "hapto/device/model/model_io.hpp"
+#include "hapto/device/model/wrist.hpp"
+#include "hapto/lab/report.hpp"
 
 namespace hapto::cli {
 
@@ -27,7 +27,7 @@ DeviceModel model_from(const Args& args) {
                              : device::default_device_model();
 }
 
-void write_report_json(Json& j, const DeviceModel& model, const device::DeviceReport& r,
+void write_report_json(Json& j, const DeviceModel& model, const lab::DeviceReport& r,
                        const std::string& out_dir) {
   j.begin_object();
   j.value("model", model.name);
@@ -66,7 +66,7 @@ void write_report_json(Json& j, const DeviceModel& model, const device::DeviceRe
   j.end_object();
 }
 
-void print_report_text(const DeviceModel& model, const device::DeviceReport& r) {
+void print_report_text(const DeviceModel& model, const lab::DeviceReport& r) {
   std::printf("device model %s (%s)\n", model.name.c_str(), model.source.c_str());
   std::printf("  geometry a %.4f m, b %.4f m, R %.4f m, l %.4f m\n", model.geometry.a,
               model.geometry.b, model.geometry.R, model.geometry.l);
@@ -88,14 +88,14 @@ void print_report_text(const DeviceModel& model, const device::DeviceReport& r) 
 
 }  // namespace
 
-std::string device_report_json(const DeviceModel& model, const device::DeviceReport& rep,
+std::string device_report_json(const DeviceModel& model, const lab::DeviceReport& rep,
                                const std::string& out_dir) {
   Json j;
   write_report_json(j, model, rep, out_dir);
   return j.str();
 }
 
-void print_device_report(const DeviceModel& model, const device::DeviceReport& rep) {
+void print_device_report(const DeviceModel& model, const lab::DeviceReport& rep) {
   print_report_text(model, rep);
 }
 
@@ -114,7 +114,7 @@ int device_report(const std::vector<std::string>& argv) {
     return 0;
   }
   const DeviceModel model = model_from(args);
-  const device::DeviceReport rep = device::make_device_report(model);
+  const lab::DeviceReport rep = lab::make_device_report(model);
   std::vector<std::string> inputs;
   if (args.has("--model")) inputs.push_back(args.text("--model"));
   const std::string out =

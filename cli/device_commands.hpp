@@ -4,8 +4,8 @@
 #include <string>
 #include <vector>
 
-#include "hapto/device/model.hpp"
-#include "hapto/device/report.hpp"
+#include "hapto/device/model/model.hpp"
+#include "hapto/lab/report.hpp"
 
 namespace hapto::cli {
 
@@ -13,8 +13,8 @@ namespace hapto::cli {
 int run_device_command(const std::vector<std::string>& argv);
 
 // the report as JSON (the keys of `device report --json`) and as text
-std::string device_report_json(const device::DeviceModel& model, const device::DeviceReport& rep,
+std::string device_report_json(const device::DeviceModel& model, const lab::DeviceReport& rep,
                                const std::string& out_dir);
-void print_device_report(const device::DeviceModel& model, const device::DeviceReport& rep);
+void print_device_report(const device::DeviceModel& model, const lab::DeviceReport& rep);
 
 }  // namespace hapto::cli

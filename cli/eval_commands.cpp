@@ -8,16 +8,17 @@
 
 #include "cli/args.hpp"
 #include "cli/json.hpp"
-#include "cli/plot.hpp"
 #include "cli/report_files.hpp"
-#include "hapto/device/capability.hpp"
-#include "hapto/device/evaluation.hpp"
+#include "hapto/device/model/capability.hpp"
+#include "hapto/lab/evaluation.hpp"
+#include "hapto/lab/plot.hpp"
 
 namespace hapto::cli {
 
 namespace {
 
 using namespace hapto::device;
+using namespace hapto::lab;
 
 const plot::Rgb kRed{200, 30, 30}, kBlue{30, 90, 200}, kBlack{20, 20, 20}, kGreen{20, 150, 60};
 

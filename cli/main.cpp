@@ -19,7 +19,7 @@
 #include "cli/run_command.hpp"
 #include "cli/scene_commands.hpp"
 #include "cli/touch_command.hpp"
-#include "hapto/device/yaml_reader.hpp"
+#include "hapto/core/yaml_reader.hpp"
 
 namespace {
 

@@ -8,8 +8,8 @@
 #include "cli/device_commands.hpp"
 #include "cli/eval_commands.hpp"
 #include "cli/report_files.hpp"
-#include "hapto/device/model_io.hpp"
-#include "hapto/device/report.hpp"
+#include "hapto/device/model/model_io.hpp"
+#include "hapto/lab/report.hpp"
 
 namespace hapto::cli {
 
@@ -34,7 +34,7 @@ int run_main_job(const std::vector<std::string>& argv) {
 
   // the device report
   const device::DeviceModel model = device::default_device_model();
-  const device::DeviceReport rep = device::make_device_report(model);
+  const lab::DeviceReport rep = lab::make_device_report(model);
   const std::string report_dir = (std::filesystem::path(out) / "device-report").string();
   write_device_report_files(report_dir, model, rep);
   const std::string report_json = device_report_json(model, rep, report_dir);

@@ -12,21 +12,21 @@
 
 #include "cli/args.hpp"
 #include "cli/json.hpp"
-#include "cli/plot.hpp"
-#include "cli/plot_map.hpp"
 #include "cli/report_files.hpp"
-#include "hapto/device/model_io.hpp"
-#include "hapto/engine/passivity_device.hpp"
-#include "hapto/engine/passivity_exact.hpp"
-#include "hapto/engine/passivity_search.hpp"
-#include "hapto/engine/passivity_sweep.hpp"
-#include "hapto/engine/scene_model.hpp"
+#include "hapto/device/model/model_io.hpp"
+#include "hapto/engine/scene/scene_model.hpp"
+#include "hapto/lab/passivity_device.hpp"
+#include "hapto/lab/passivity_exact.hpp"
+#include "hapto/lab/passivity_search.hpp"
+#include "hapto/lab/passivity_sweep.hpp"
+#include "hapto/lab/plot.hpp"
+#include "hapto/lab/plot_map.hpp"
 
 namespace hapto::cli {
 
 namespace {
 
-namespace pv = engine::passivity;
+namespace pv = lab::passivity;
 using plot::Rgb;
 using plot::Series;
 
@@ -96,7 +96,7 @@ pv::EstimatorDef parse_estimator(const std::string& s) {
 
 // the configuration shared by every mode
 struct Setup {
-  pv::PlantDef plant;
+  pv::AxisPlantDef plant;
   pv::RenderDef render;
   pv::ContactRunDef run;
   int threads = 2;
@@ -144,7 +144,7 @@ Setup parse_setup(const Args& a, bool need_plant) {
 
 // ---- output helpers
 
-void plant_json(Json& j, const pv::PlantDef& p) {
+void plant_json(Json& j, const pv::AxisPlantDef& p) {
   j.begin_object("plant");
   j.value("mass_kg", p.mass_kg).value("damping_n_s_per_m", p.damping_n_s_per_m);
   j.value("coulomb_n", p.coulomb_n).value("quantum_m", p.quantum_m);
@@ -413,7 +413,7 @@ int run_device(const Args& a, const Setup& s) {
   pv::DeviceAxisDef dw = def;
   dw.axis = res[w].axis;
   const bool lag = def.sim.plant.current_lag_s > 0.0;
-  const pv::PlantDef p1 = pv::device_plant_1dof(model, dw, lag);
+  const pv::AxisPlantDef p1 = pv::device_plant_1dof(model, dw, lag);
   const pv::Boundary passive = pv::find_k_passive(p1, pv::device_render_1dof(dw));
   j.value("k_stable_max_n_per_m", res[w].k_stable_max_n_per_m);
   j.value("k_passive_max_n_per_m", passive.k_n_per_m);

@@ -5,7 +5,7 @@
 #include "cli/args.hpp"
 #include "cli/json.hpp"
 #include "cli/run_command.hpp"
-#include "hapto/engine/replay.hpp"
+#include "hapto/engine/runtime/replay.hpp"
 
 namespace hapto::cli {
 

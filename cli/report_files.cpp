@@ -12,7 +12,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "cli/plot.hpp"
+#include "hapto/lab/plot.hpp"
 
 namespace hapto::cli {
 
@@ -43,9 +43,8 @@ bool matches(const std::string& name, const std::string& pattern) {
 }
 
 // one plot of three joint torques over time
-void plot_torques(const std::string& path, const std::string& title,
-                  const device::DeviceReport& rep,
-                  Eigen::Vector3d (*pick)(const device::TrajectorySample&), bool dashed23) {
+void plot_torques(const std::string& path, const std::string& title, const lab::DeviceReport& rep,
+                  Eigen::Vector3d (*pick)(const lab::TrajectorySample&), bool dashed23) {
   plot::PlotDef def;
   def.title = title;
   def.x_label = "time [s]";
@@ -55,7 +54,7 @@ void plot_torques(const std::string& path, const std::string& title,
     s.label = "joint " + std::to_string(i + 1);
     s.colour = kJointColour[i];
     s.dashed = dashed23 && i == 2;
-    for (const device::TrajectorySample& t : rep.trajectory) {
+    for (const lab::TrajectorySample& t : rep.trajectory) {
       s.x.push_back(t.t);
       s.y.push_back(pick(t)[i]);
     }
@@ -161,7 +160,7 @@ std::vector<std::string> scene_inputs(const engine::SceneModel& scene, bool from
 }
 
 void write_device_report_files(const std::string& dir, const device::DeviceModel& model,
-                               const device::DeviceReport& rep) {
+                               const lab::DeviceReport& rep) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) throw std::runtime_error("cannot create '" + dir + "': " + ec.message());
@@ -173,7 +172,7 @@ void write_device_report_files(const std::string& dir, const device::DeviceModel
   csv << "t_s,x_m,y_m,z_m,alpha1_rad,alpha2_rad,alpha3_rad,"
          "tau_ref1_nm,tau_ref2_nm,tau_ref3_nm,tau_pm1_nm,tau_pm2_nm,tau_pm3_nm,"
          "tau_id1_nm,tau_id2_nm,tau_id3_nm\n";
-  for (const device::TrajectorySample& s : rep.trajectory) {
+  for (const lab::TrajectorySample& s : rep.trajectory) {
     csv << s.t << ',' << s.p.x() << ',' << s.p.y() << ',' << s.p.z();
     for (const Eigen::Vector3d* v :
          {&s.alpha, &s.tau_reference, &s.tau_point_mass, &s.tau_identified})
@@ -185,13 +184,13 @@ void write_device_report_files(const std::string& dir, const device::DeviceModel
   // Figs. 6, 7 and 8
   plot_torques((d / "fig6_reference_torques.png").string(),
                "Fig. 6: joint torques, reference model (" + model.name + ")", rep,
-               [](const device::TrajectorySample& s) { return s.tau_reference; }, true);
+               [](const lab::TrajectorySample& s) { return s.tau_reference; }, true);
   plot_torques((d / "fig7_point_mass_torques.png").string(),
                "Fig. 7: joint torques, point-mass model", rep,
-               [](const device::TrajectorySample& s) { return s.tau_point_mass; }, true);
+               [](const lab::TrajectorySample& s) { return s.tau_point_mass; }, true);
   plot_torques((d / "fig8_torque_error.png").string(), "Fig. 8: point-mass minus reference torque",
                rep,
-               [](const device::TrajectorySample& s) -> Eigen::Vector3d {
+               [](const lab::TrajectorySample& s) -> Eigen::Vector3d {
                  return s.tau_point_mass - s.tau_reference;
                },
                false);

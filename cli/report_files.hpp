@@ -6,9 +6,9 @@
 #include <vector>
 
 #include "cli/args.hpp"
-#include "hapto/device/model.hpp"
-#include "hapto/device/report.hpp"
-#include "hapto/engine/scene_model.hpp"
+#include "hapto/device/model/model.hpp"
+#include "hapto/engine/scene/scene_model.hpp"
+#include "hapto/lab/report.hpp"
 
 namespace hapto::cli {
 
@@ -44,6 +44,6 @@ std::vector<std::string> scene_inputs(const engine::SceneModel& scene, bool from
 // trajectory.csv, fig6_reference_torques.png, fig7_point_mass_torques.png,
 // fig8_torque_error.png and report.json in dir (created if missing)
 void write_device_report_files(const std::string& dir, const device::DeviceModel& model,
-                               const device::DeviceReport& rep);
+                               const lab::DeviceReport& rep);
 
 }  // namespace hapto::cli

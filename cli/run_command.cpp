@@ -19,12 +19,13 @@
 #include "cli/report_files.hpp"
 #include "cli/run_health.hpp"
 #include "cli/run_trace.hpp"
-#include "cli/scene_frames.hpp"
-#include "cli/scene_run.hpp"
-#include "hapto/device/clock.hpp"
-#include "hapto/device/model_io.hpp"
-#include "hapto/device/sim_device.hpp"
-#include "hapto/engine/engine.hpp"
+#include "hapto/core/clock.hpp"
+#include "hapto/device/model/model_io.hpp"
+#include "hapto/device/sim/sim_device.hpp"
+#include "hapto/engine/runtime/engine.hpp"
+#include "hapto/engine/scene/scene_device.hpp"
+#include "hapto/view/scene_frames.hpp"
+#include "hapto/view/scene_run.hpp"
 
 namespace hapto::cli {
 
@@ -110,13 +111,7 @@ std::unique_ptr<device::Device> make_device(const engine::SceneModel& scene,
   if (name == "sim" || name.rfind("sim:", 0) == 0) {
     device::DeviceModel model =
         name == "sim" ? device::default_device_model() : device::load_device_model(name.substr(4));
-    device::SimDef sd;
-    sd.virtual_time = !realtime;
-    if (!scene.def.run.hand.empty()) sd.start_position = scene.def.run.hand.front().position_m;
-    auto dev = std::make_unique<device::SimDevice>(std::move(model), sd);
-    dev->open();
-    dev->set_hand(scripted_hand(scene.def.run));
-    return dev;
+    return engine::open_scene_sim_device(scene, std::move(model), !realtime);
   }
   auto dev = device::open_device(name);
   dev->open();
@@ -188,12 +183,12 @@ int run_run_command(const std::vector<std::string>& argv) {
       throw UsageError(std::string("--record: ") + e.what());
     }
   }
-  SceneFramesDef fd;
+  view::SceneFramesDef fd;
   fd.folder = (std::filesystem::path(out) / "frames").string();
   fd.width = width;
   fd.height = height;
   fd.enabled = def.frame_rate_hz > 0.0;
-  SceneFrames frames(scene, fd);
+  view::SceneFrames frames(scene, fd);
   if (def.frame_rate_hz > 0.0) {
     engine.set_frame_sink([&frames](const engine::FrameInput& in) { frames.frame(in); });
     engine.set_frame_thread_end([&frames] { frames.finish(); });

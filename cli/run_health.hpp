@@ -10,8 +10,8 @@
 #include <vector>
 
 #include "cli/json.hpp"
-#include "hapto/engine/haptic_loop.hpp"
-#include "hapto/engine/scene_model.hpp"
+#include "hapto/engine/haptics/haptic_loop.hpp"
+#include "hapto/engine/scene/scene_model.hpp"
 
 namespace hapto::cli {
 

@@ -5,8 +5,8 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "cli/plot.hpp"
 #include "cli/report_files.hpp"
+#include "hapto/lab/plot.hpp"
 
 namespace hapto::cli {
 

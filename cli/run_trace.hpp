@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "hapto/engine/haptic_loop.hpp"
+#include "hapto/engine/haptics/haptic_loop.hpp"
 
 namespace hapto::cli {
 

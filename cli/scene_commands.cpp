@@ -6,9 +6,9 @@
 
 #include "cli/args.hpp"
 #include "cli/json.hpp"
-#include "cli/scene_run.hpp"
-#include "hapto/device/yaml_reader.hpp"
-#include "hapto/engine/scene_model.hpp"
+#include "hapto/core/yaml_reader.hpp"
+#include "hapto/engine/scene/scene_model.hpp"
+#include "hapto/view/scene_run.hpp"
 
 namespace hapto::cli {
 
@@ -29,7 +29,7 @@ int scene_check(const std::vector<std::string>& argv) {
   engine::SceneModel model;
   try {
     model = engine::load_scene(path);
-    check_display(model);  // what the first frame would refuse
+    view::check_display(model);  // what the first frame would refuse
   } catch (const InputError& e) {
     errors.push_back(e.what());
   } catch (const std::exception& e) {

@@ -6,8 +6,8 @@
 
 #include "cli/args.hpp"
 #include "cli/json.hpp"
-#include "hapto/engine/mesh_import.hpp"
-#include "hapto/engine/touch_probe.hpp"
+#include "hapto/engine/scene/mesh_import.hpp"
+#include "hapto/lab/touch_probe.hpp"
 
 namespace hapto::cli {
 
@@ -31,7 +31,7 @@ int run_touch_command(const std::vector<std::string>& argv) {
   if (!args.has("--mesh") || !args.has("--sphere-radius")) {
     throw UsageError("touch: --mesh FILE and --sphere-radius R are required");
   }
-  engine::TouchDef def;
+  lab::TouchDef def;
   def.sphere_radius = args.number("--sphere-radius", 0.05, 1e-4, 10.0);
   def.depth = args.number("--depth", def.depth, 1e-6, 1.0);
   def.stiffness = args.number("--stiffness", def.stiffness, 1.0, 1e6);  // a scene's range
@@ -52,7 +52,7 @@ int run_touch_command(const std::vector<std::string>& argv) {
     imp.scale = args.number("--scale", 1.0, 1e-9, 1e6);  // a scene's range: never mirrored
     mesh = engine::import_mesh(name, imp);
   }
-  const engine::TouchResult r = engine::run_touch_probe(mesh, def);
+  const lab::TouchResult r = lab::run_touch_probe(mesh, def);
   if (args.has("--json")) {
     Json j;
     j.begin_object();

@@ -1,54 +1,43 @@
-# hapto::engine: haptic world, mesh queries (Embree), god-object proxy, walls
+# hapto::engine, in four layers, each using only those above it:
+#   geometry/  meshes, the Embree BVH, shapes, the FCL broadphase, mass properties
+#   haptics/   the haptic world, proxy, contact force, passivity control, the haptic loop
+#   scene/     scene files, mesh import, compiling a scene into its worlds
+#   runtime/   the dual-rate engine: the haptic thread beside Bullet physics, replay
 find_package(embree 3 REQUIRED)
 find_package(assimp REQUIRED)
 find_package(fcl REQUIRED)  # the broadphase across objects (libccd comes with it)
 find_package(PkgConfig REQUIRED)
+find_package(Threads REQUIRED)
 # Bullet in double precision (its float64 build defines BT_USE_DOUBLE_PRECISION)
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
 
-add_library(hapto_engine STATIC
-  src/asset_files.cpp
-  src/engine.cpp
-  src/haptic_bodies.cpp
-  src/haptic_loop.cpp
-  src/haptic_world.cpp
-  src/mass_properties.cpp
-  src/mesh_bvh.cpp
-  src/mesh_import.cpp
-  src/mesh_import_clean.cpp
-  src/mesh_import_gltf.cpp
-  src/mesh_import_ply.cpp
-  src/mesh_import_stl.cpp
-  src/mesh_import_write.cpp
-  src/passivity_control.cpp
-  src/passivity_device.cpp
-  src/passivity_exact.cpp
-  src/passivity_model.cpp
-  src/passivity_motion.cpp
-  src/passivity_search.cpp
-  src/passivity_sim.cpp
-  src/passivity_sweep.cpp
-  src/physics_world.cpp
-  src/proxy.cpp
-  src/recording.cpp
-  src/replay.cpp
-  src/scene_io.cpp
-  src/scene_model.cpp
-  src/scene_textures.cpp
-  src/shapes.cpp
-  src/texture_check.cpp
-  src/tick_stats.cpp
-  src/touch_probe.cpp
-  src/triangle_mesh.cpp
-  src/world_broadphase.cpp)
-add_library(hapto::engine ALIAS hapto_engine)
-set_target_properties(hapto_engine PROPERTIES EXPORT_NAME engine OUTPUT_NAME hapto_engine)
-target_include_directories(hapto_engine PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-find_package(Threads REQUIRED)
-target_link_libraries(hapto_engine PUBLIC hapto::device Eigen3::Eigen Threads::Threads PRIVATE embree assimp::assimp PkgConfig::BULLET fcl)
-hapto_warnings(hapto_engine)
-
-install(TARGETS hapto_engine EXPORT haptoTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
-install(DIRECTORY include/hapto DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+hapto_library(engine
+  src/geometry/mass_properties.cpp
+  src/geometry/mesh_bvh.cpp
+  src/geometry/shapes.cpp
+  src/geometry/triangle_mesh.cpp
+  src/geometry/world_broadphase.cpp
+  src/haptics/haptic_bodies.cpp
+  src/haptics/haptic_loop.cpp
+  src/haptics/haptic_world.cpp
+  src/haptics/passivity_control.cpp
+  src/haptics/proxy.cpp
+  src/haptics/recording.cpp
+  src/haptics/tick_stats.cpp
+  src/scene/asset_files.cpp
+  src/scene/mesh_import.cpp
+  src/scene/mesh_import_clean.cpp
+  src/scene/mesh_import_gltf.cpp
+  src/scene/mesh_import_ply.cpp
+  src/scene/mesh_import_stl.cpp
+  src/scene/mesh_import_write.cpp
+  src/scene/scene_device.cpp
+  src/scene/scene_io.cpp
+  src/scene/scene_model.cpp
+  src/scene/scene_textures.cpp
+  src/scene/texture_check.cpp
+  src/runtime/engine.cpp
+  src/runtime/physics_world.cpp
+  src/runtime/replay.cpp)
+target_link_libraries(hapto_engine PUBLIC hapto::device hapto::core Eigen3::Eigen Threads::Threads
+                                   PRIVATE embree assimp::assimp PkgConfig::BULLET fcl)

@@ -1,7 +1,7 @@
 # examples: small programs on the engine, each built and run by the test suite
 function(hapto_example name)
   add_executable(example_${name} ${name}.cpp)
-  target_link_libraries(example_${name} PRIVATE hapto_cli)
+  target_link_libraries(example_${name} PRIVATE hapto::view)
   target_compile_definitions(example_${name} PRIVATE HAPTO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   hapto_warnings(example_${name})
 endfunction()

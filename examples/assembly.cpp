@@ -11,10 +11,9 @@
 #include <cstdio>
 #include <string>
 
-#include "cli/scene_run.hpp"
-#include "hapto/device/model_io.hpp"
-#include "hapto/device/sim_device.hpp"
-#include "hapto/engine/engine.hpp"
+#include "hapto/device/model/model_io.hpp"
+#include "hapto/engine/runtime/engine.hpp"
+#include "hapto/engine/scene/scene_device.hpp"
 
 int main(int argc, char** argv) {
   using namespace hapto;
@@ -22,14 +21,10 @@ int main(int argc, char** argv) {
   try {
     const engine::SceneModel scene = engine::load_scene(path);
     // the simulated device, held by the scene's scripted hand, in virtual time
-    device::SimDef sd;
-    sd.start_position = scene.def.run.hand.front().position_m;
-    device::SimDevice dev(device::default_device_model(), sd);
-    dev.open();
-    dev.set_hand(cli::scripted_hand(scene.def.run));
+    const auto dev = engine::open_scene_sim_device(scene, device::default_device_model());
     engine::EngineDef def = engine::engine_def_for(scene);
     def.frame_rate_hz = 0.0;
-    engine::Engine eng(scene, dev, def);
+    engine::Engine eng(scene, *dev, def);
     const engine::PhysicsWorld& physics = *eng.physics();
 
     // run, watching the grasp and the peg's kinetic energy

@@ -9,11 +9,10 @@
 #include <cstdlib>
 #include <string>
 
-#include "cli/scene_frames.hpp"
-#include "cli/scene_run.hpp"
-#include "hapto/device/model_io.hpp"
-#include "hapto/device/sim_device.hpp"
-#include "hapto/engine/engine.hpp"
+#include "hapto/device/model/model_io.hpp"
+#include "hapto/engine/runtime/engine.hpp"
+#include "hapto/engine/scene/scene_device.hpp"
+#include "hapto/view/scene_frames.hpp"
 
 int main(int argc, char** argv) {
   using namespace hapto;
@@ -23,19 +22,15 @@ int main(int argc, char** argv) {
   try {
     const engine::SceneModel scene = engine::load_scene(path);
     // the simulated device with the scene's scripted hand, on virtual time
-    device::SimDef sd;
-    if (!scene.def.run.hand.empty()) sd.start_position = scene.def.run.hand.front().position_m;
-    device::SimDevice dev(device::default_device_model(), sd);
-    dev.open();
-    dev.set_hand(cli::scripted_hand(scene.def.run));
-    engine::Engine eng(scene, dev, engine::engine_def_for(scene));
+    const auto dev = engine::open_scene_sim_device(scene, device::default_device_model());
+    engine::Engine eng(scene, *dev, engine::engine_def_for(scene));
 
     // the frame sink: render, read back (PBOs), encode PNGs on a writer thread
-    cli::SceneFramesDef fd;
+    view::SceneFramesDef fd;
     fd.folder = folder;
     fd.width = 320;
     fd.height = 240;
-    cli::SceneFrames sink(scene, fd);
+    view::SceneFrames sink(scene, fd);
     eng.set_frame_sink([&sink](const engine::FrameInput& in) { sink.frame(in); });
     eng.run_for((frames - 0.5) / scene.def.run.frame_rate_hz);  // frames at 0, 1/f, ...
     sink.finish();

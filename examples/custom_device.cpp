@@ -9,9 +9,9 @@
 #include <cstdio>
 
 #include "hapto/device/device.hpp"
-#include "hapto/device/kinematics.hpp"
-#include "hapto/device/model_io.hpp"
-#include "hapto/engine/engine.hpp"
+#include "hapto/device/model/kinematics.hpp"
+#include "hapto/device/model/model_io.hpp"
+#include "hapto/engine/runtime/engine.hpp"
 
 namespace {
 

@@ -11,9 +11,9 @@
 #include <cstdio>
 #include <string>
 
-#include "hapto/device/model_io.hpp"
-#include "hapto/device/sim_device.hpp"
-#include "hapto/engine/engine.hpp"
+#include "hapto/device/model/model_io.hpp"
+#include "hapto/device/sim/sim_device.hpp"
+#include "hapto/engine/runtime/engine.hpp"
 
 int main(int argc, char** argv) {
   using namespace hapto;

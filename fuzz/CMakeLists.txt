@@ -16,19 +16,20 @@ endif()
 # targets come to need goes here too (the link fails until it does)
 find_package(assimp REQUIRED)
 add_library(hapto_fuzz_code STATIC
-  ${PROJECT_SOURCE_DIR}/device/src/yaml_reader.cpp
-  ${PROJECT_SOURCE_DIR}/device/src/protocol.cpp
-  ${PROJECT_SOURCE_DIR}/engine/src/scene_io.cpp
-  ${PROJECT_SOURCE_DIR}/engine/src/asset_files.cpp
-  ${PROJECT_SOURCE_DIR}/engine/src/mesh_import.cpp
-  ${PROJECT_SOURCE_DIR}/engine/src/mesh_import_clean.cpp
-  ${PROJECT_SOURCE_DIR}/engine/src/mesh_import_gltf.cpp
-  ${PROJECT_SOURCE_DIR}/engine/src/mesh_import_ply.cpp
-  ${PROJECT_SOURCE_DIR}/engine/src/mesh_import_stl.cpp
-  ${PROJECT_SOURCE_DIR}/engine/src/texture_check.cpp
-  ${PROJECT_SOURCE_DIR}/engine/src/triangle_mesh.cpp
+  ${PROJECT_SOURCE_DIR}/core/src/yaml_reader.cpp
+  ${PROJECT_SOURCE_DIR}/device/src/serial/protocol.cpp
+  ${PROJECT_SOURCE_DIR}/engine/src/scene/scene_io.cpp
+  ${PROJECT_SOURCE_DIR}/engine/src/scene/asset_files.cpp
+  ${PROJECT_SOURCE_DIR}/engine/src/scene/mesh_import.cpp
+  ${PROJECT_SOURCE_DIR}/engine/src/scene/mesh_import_clean.cpp
+  ${PROJECT_SOURCE_DIR}/engine/src/scene/mesh_import_gltf.cpp
+  ${PROJECT_SOURCE_DIR}/engine/src/scene/mesh_import_ply.cpp
+  ${PROJECT_SOURCE_DIR}/engine/src/scene/mesh_import_stl.cpp
+  ${PROJECT_SOURCE_DIR}/engine/src/scene/texture_check.cpp
+  ${PROJECT_SOURCE_DIR}/engine/src/geometry/triangle_mesh.cpp
   ${PROJECT_SOURCE_DIR}/render/src/image.cpp)
-target_include_directories(hapto_fuzz_code PUBLIC ${PROJECT_SOURCE_DIR}/device/include
+target_include_directories(hapto_fuzz_code PUBLIC ${PROJECT_SOURCE_DIR}/core/include
+                                                  ${PROJECT_SOURCE_DIR}/device/include
                                                   ${PROJECT_SOURCE_DIR}/engine/include
                                                   ${PROJECT_SOURCE_DIR}/render/include)
 target_link_libraries(hapto_fuzz_code PUBLIC Eigen3::Eigen PRIVATE yaml-cpp assimp::assimp PNG::PNG)

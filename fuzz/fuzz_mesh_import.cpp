@@ -14,8 +14,8 @@
 #include <filesystem>
 #include <string>
 
-#include "hapto/device/yaml_reader.hpp"
-#include "hapto/engine/mesh_import.hpp"
+#include "hapto/core/yaml_reader.hpp"
+#include "hapto/engine/scene/mesh_import.hpp"
 
 namespace {
 

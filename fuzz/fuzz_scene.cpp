@@ -6,8 +6,8 @@
 #include <cstdint>
 #include <string>
 
-#include "hapto/device/yaml_reader.hpp"
-#include "hapto/engine/scene_def.hpp"
+#include "hapto/core/yaml_reader.hpp"
+#include "hapto/engine/scene/scene_def.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);

@@ -18,7 +18,7 @@
 #include <span>
 #include <vector>
 
-#include "hapto/device/protocol.hpp"
+#include "hapto/device/serial/protocol.hpp"
 
 namespace proto = hapto::device::protocol;
 

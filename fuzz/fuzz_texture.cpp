@@ -15,8 +15,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "hapto/device/yaml_reader.hpp"
-#include "hapto/engine/texture_check.hpp"
+#include "hapto/core/yaml_reader.hpp"
+#include "hapto/engine/scene/texture_check.hpp"
 #include "hapto/render/png_file.hpp"
 
 namespace {

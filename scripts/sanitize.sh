@@ -27,7 +27,7 @@ case "$kind" in
   tsan)
     flags="-fsanitize=thread -fno-omit-frame-pointer"
     opt="-O2 -g1"
-    targets=(engine_tests dual_rate_tests serial_tests render_tests device_tests hapto-emulator
+    targets=(engine_tests dual_rate_tests serial_tests engine_link_tests render_tests lab_tests hapto-emulator
              example_capture)
     # the tests that run threads: the loop thread, the triple buffer, the pty link, the
     # frame writer, the experiments on two threads, the dual-rate engine (suites named

@@ -1,30 +1,40 @@
-# GoogleTest suites, mirroring the modules
+# GoogleTest suites, one folder per module; each test program links only the module it
+# tests (and what that module uses), so an include against the dependency rule
+# (docs/architecture.md) fails to build
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-function(hapto_test name)
+# hapto_test(NAME MODULE SOURCES...): a test program of one module (a hapto:: target)
+function(hapto_test name module)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE hapto_cli GTest::gtest GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE ${module} GTest::gtest GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})  # tests/*.hpp helpers
   target_compile_definitions(${name} PRIVATE HAPTO_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                              HAPTO_BINARY_DIR="${PROJECT_BINARY_DIR}")
   hapto_warnings(${name})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
-hapto_test(device_tests
+hapto_test(core_tests hapto::core core/input_file_test.cpp)
+
+hapto_test(device_tests hapto::device
   device/kinematics_test.cpp
   device/wrist_test.cpp
   device/gravity_test.cpp
   device/identification_test.cpp
   device/capability_test.cpp
   device/model_io_test.cpp
-  device/input_file_test.cpp
-  device/report_test.cpp
-  device/sim_plant_test.cpp
-  device/evaluation_test.cpp)
+  device/sim_plant_test.cpp)
 
-hapto_test(cli_tests
-  cli/plot_test.cpp
+hapto_test(lab_tests hapto::lab
+  lab/evaluation_test.cpp
+  lab/report_test.cpp
+  lab/touch_test.cpp
+  lab/plot_test.cpp)
+# the virtual-wall passivity bench (its own program: its sweeps run long)
+hapto_test(passivity_tests hapto::lab lab/passivity_test.cpp)
+
+hapto_test(cli_tests hapto_cli
   cli/cli_test.cpp
   cli/device_faults_test.cpp
   cli/flags_test.cpp
@@ -46,14 +56,31 @@ add_test(NAME install_consumer
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
 set_tests_properties(install_consumer PROPERTIES TIMEOUT 300)
 
-# suites of other modules live in their own folders
-foreach(module render engine)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
-    add_subdirectory(${module})
-  endif()
-endforeach()
+add_subdirectory(render)
+add_subdirectory(engine)
 
-# the serial-link suites (protocol, host driver against the emulator over a pty)
+# the serial-link suites: the protocol in memory, the host driver against the emulator
+# process over a real pseudo-terminal
 if(HAPTO_WITH_SERIAL)
-  include(${CMAKE_CURRENT_SOURCE_DIR}/device/serial.cmake OPTIONAL)
+  hapto_test(serial_tests hapto::device device/protocol_test.cpp device/serial_test.cpp)
+  add_dependencies(serial_tests hapto-emulator)
+  target_compile_definitions(serial_tests PRIVATE HAPTO_EMULATOR="$<TARGET_FILE:hapto-emulator>")
+  # the engine over the serial link: the loop in-process and `hapto run` against the emulator
+  hapto_test(engine_link_tests hapto::engine engine/engine_link_test.cpp)
+  add_dependencies(engine_link_tests hapto-emulator hapto)
+  target_compile_definitions(engine_link_tests PRIVATE
+                             HAPTO_EMULATOR="$<TARGET_FILE:hapto-emulator>")
 endif()
+
+# the dependency rule on the real tree, and the check itself on a tree that breaks it in
+# three places (each must be named) and keeps it in a fourth (which must not be)
+set(check_includes ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_includes.cmake)
+add_test(NAME Architecture.IncludesFollowTheDependencyRule
+         COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${check_includes})
+add_test(NAME Architecture.TheCheckNamesEveryIncludeAgainstTheRule
+         COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/architecture/against_the_rule
+                 -P ${check_includes})
+set_tests_properties(Architecture.TheCheckNamesEveryIncludeAgainstTheRule PROPERTIES
+  PASS_REGULAR_EXPRESSION
+  "device/src/bad.cpp: device/ may not include hapto/engine/.*engine/src/geometry/bad.cpp: engine layer runtime/ is above.*render/src/bad.cpp: render/ may not include hapto/engine/"
+  FAIL_REGULAR_EXPRESSION "fine.cpp")

@@ -20,7 +20,7 @@ point_mass:
   joint_inertia_kg_m2: 0.0114 # I of eq. (8): capstan + elbow mass + reflected rotor
 
 # the distributed-mass reference model (stands in for the Adams prototype); link frames
-# as in device/include/hapto/device/reference_model.hpp; inertias are principal moments
+# as in device/include/hapto/device/model/reference_model.hpp; inertias are principal moments
 # about the com along the link axes
 reference:
   capstan:        { mass_kg: 0.270, com_m: [-0.0880, 0.0, 0.0010], inertia_kg_m2: [0.0018, 0.0035, 0.0018] }

@@ -7,15 +7,15 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 
-#include "hapto/device/capability.hpp"
-#include "hapto/device/gravity.hpp"
-#include "hapto/device/kinematics.hpp"
-#include "hapto/device/model_io.hpp"
+#include "hapto/device/model/capability.hpp"
+#include "hapto/device/model/gravity.hpp"
+#include "hapto/device/model/kinematics.hpp"
+#include "hapto/device/model/model_io.hpp"
 #ifdef HAPTO_HAS_SERIAL
-#include "hapto/device/serial_device.hpp"
+#include "hapto/device/serial/serial_device.hpp"
 #endif
-#include "hapto/device/sim_device.hpp"
-#include "hapto/device/yaml_reader.hpp"
+#include "hapto/core/yaml_reader.hpp"
+#include "hapto/device/sim/sim_device.hpp"
 
 namespace hapto::device {
 

@@ -14,13 +14,13 @@
 
 #include "run_hapto.hpp"
 
-#include "cli/scene_run.hpp"
-#include "hapto/device/yaml_reader.hpp"
-#include "hapto/engine/scene_model.hpp"
+#include "hapto/core/yaml_reader.hpp"
+#include "hapto/engine/scene/scene_model.hpp"
 #include "hapto/render/egl_context.hpp"
 #include "hapto/render/frame_capture.hpp"
 #include "hapto/render/png_file.hpp"
 #include "hapto/render/renderer.hpp"
+#include "hapto/view/scene_run.hpp"
 
 namespace {
 
@@ -223,7 +223,7 @@ TEST(DisplayMesh, DecimationMeetsTheBudgetAndKeepsTheShape) {
   hapto::render::Geometry g;
   g.positions = organ.vertices;
   for (const auto& t : organ.triangles) g.indices.insert(g.indices.end(), t.begin(), t.end());
-  const hapto::render::Geometry d = hapto::cli::decimated(g, 20000);
+  const hapto::render::Geometry d = hapto::view::decimated(g, 20000);
   EXPECT_LE(d.triangle_count(), 30000u);
   EXPECT_GE(d.triangle_count(), 5000u);
   // every kept vertex is an original vertex, and the extremes survive (within 2 %)
@@ -254,7 +254,7 @@ TEST(DisplayMesh, ASeparateDisplayMeshIsDrawnAndTheHapticOneFelt) {
          "    display: { mesh: shown.obj }\n";
   const hapto::engine::SceneModel scene = hapto::engine::load_scene((dir / "scene.yaml").string());
   EXPECT_EQ(scene.objects[0].triangles, 12946u);  // felt
-  const hapto::render::RenderModelDef def = hapto::cli::render_model_for(scene);
+  const hapto::render::RenderModelDef def = hapto::view::render_model_for(scene);
   ASSERT_EQ(def.meshes.size(), 1u);
   EXPECT_EQ(def.meshes[0].geometry.triangle_count(), 10u);  // drawn
 }
@@ -275,7 +275,7 @@ TEST(Cli, TexturesFromTheAssetAreDrawn) {
          "    display: { colour: [1, 1, 1] }\n"
          "cameras:\n  - { eye_m: [0.3, 0.0, 0.0], target_m: [0, 0, 0], fov_deg: 30 }\n";
   const hapto::engine::SceneModel scene = hapto::engine::load_scene((dir / "scene.yaml").string());
-  const hapto::render::RenderModelDef def = hapto::cli::render_model_for(scene);
+  const hapto::render::RenderModelDef def = hapto::view::render_model_for(scene);
   ASSERT_EQ(def.meshes.size(), 1u);
   EXPECT_EQ(def.meshes[0].texture.width, 128);
   EXPECT_EQ(def.meshes[0].geometry.uvs.size(), def.meshes[0].geometry.positions.size());
@@ -305,7 +305,7 @@ TEST(Cli, TexturesFromTheAssetAreDrawn) {
       << "objects:\n  - name: box\n    mesh: open_box.obj\n    display: { texture: checker.png }\n";
   const hapto::engine::SceneModel bad = hapto::engine::load_scene((dir / "bad.yaml").string());
   try {
-    hapto::cli::render_model_for(bad);
+    hapto::view::render_model_for(bad);
     FAIL() << "no error";
   } catch (const hapto::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("objects[0].display.texture: box: "), std::string::npos)

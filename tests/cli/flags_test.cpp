@@ -22,7 +22,7 @@
 #include "run_hapto.hpp"
 #include "tests/scratch_dir.hpp"
 
-#include "hapto/engine/recording.hpp"
+#include "hapto/engine/haptics/recording.hpp"
 
 namespace {
 

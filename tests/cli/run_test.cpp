@@ -29,8 +29,8 @@
 #include "run_hapto.hpp"
 
 #include "cli/run_command.hpp"
-#include "hapto/engine/recording.hpp"
-#include "hapto/engine/replay.hpp"
+#include "hapto/engine/haptics/recording.hpp"
+#include "hapto/engine/runtime/replay.hpp"
 
 extern char** environ;
 

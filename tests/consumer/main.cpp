@@ -1,8 +1,8 @@
 // main.cpp: links hapto::device from the install tree and checks a kinematic round trip.
 #include <cstdio>
 
-#include <hapto/device/kinematics.hpp>
-#include <hapto/device/model_io.hpp>
+#include <hapto/device/model/kinematics.hpp>
+#include <hapto/device/model/model_io.hpp>
 
 int main() {
   const hapto::device::DeviceModel m = hapto::device::default_device_model();

@@ -6,9 +6,9 @@
 // x and y, +4/-14 N along z within 15 %.
 #include <gtest/gtest.h>
 
-#include "hapto/device/capability.hpp"
-#include "hapto/device/report.hpp"
-#include "test_models.hpp"
+#include "hapto/device/model/capability.hpp"
+#include "hapto/device/model/gravity.hpp"
+#include "tests/device/test_models.hpp"
 
 namespace hapto::device {
 namespace {
@@ -53,16 +53,6 @@ TEST(Capability, IsSymmetricWithoutGravityAndShiftedByIt) {
   EXPECT_LT(comp.n[4], free.n[4]);  // +z: the motors already hold the weight
   EXPECT_GT(comp.n[5], free.n[5]);  // -z: gravity helps
   EXPECT_EQ(max_force_along(Eigen::Vector3d::Constant(2 * tau), c.J, {1, 0, 0}, tau), 0.0);
-}
-
-TEST(Capability, DefaultModelReproducesSectionVB) {
-  const DeviceReport rep = make_device_report(delta7());
-  const double expect[6] = {6.0, 6.0, 6.0, 6.0, 4.0, 14.0};  // +x -x +y -y +z -z
-  for (int k = 0; k < 6; ++k) {
-    EXPECT_NEAR(rep.capability_centre.n[k], expect[k], 0.15 * expect[k]) << AxisForces::names[k];
-  }
-  // Fig. 10: about 11 N of weight before compensation, within 20 %
-  EXPECT_NEAR(rep.gravity_load_fig10_n, 11.0, 0.2 * 11.0);
 }
 
 }  // namespace

@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "hapto/device/clock.hpp"
+#include "hapto/core/clock.hpp"
 
 extern char** environ;
 

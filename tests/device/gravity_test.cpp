@@ -9,10 +9,9 @@
 #include <gtest/gtest.h>
 #include <Eigen/Eigenvalues>
 
-#include "hapto/device/gravity.hpp"
-#include "hapto/device/reference_model.hpp"
-#include "hapto/device/report.hpp"
-#include "test_models.hpp"
+#include "hapto/device/model/gravity.hpp"
+#include "hapto/device/model/reference_model.hpp"
+#include "tests/device/test_models.hpp"
 
 namespace hapto::device {
 namespace {
@@ -103,10 +102,7 @@ TEST(GravityModels, AgreeWithinThePapersBoundsOverTheWorkspace) {
     worst = std::max(worst, diff.cwiseAbs().maxCoeff());
   }
   EXPECT_LT(worst, 0.03);
-  const DeviceReport rep = make_device_report(m);
-  EXPECT_LT(rep.gravity_max_torque_error_nm, 0.03);
-  EXPECT_LT(rep.gravity_max_torque_error_pct, 3.0);
-  EXPECT_GT(rep.gravity_max_torque_error_nm, 0.0);  // the models really differ
+  EXPECT_GT(worst, 0.0);  // the models really differ
 }
 
 TEST(GravityModels, MirrorPosesGiveMirrorTorques) {

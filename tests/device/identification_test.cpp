@@ -8,9 +8,9 @@
 
 #include <gtest/gtest.h>
 
-#include "hapto/device/identification.hpp"
-#include "hapto/device/reference_model.hpp"
-#include "test_models.hpp"
+#include "hapto/device/model/identification.hpp"
+#include "hapto/device/model/reference_model.hpp"
+#include "tests/device/test_models.hpp"
 
 namespace hapto::device {
 namespace {

@@ -15,8 +15,8 @@
 
 #include <gtest/gtest.h>
 
-#include "hapto/device/kinematics.hpp"
-#include "test_models.hpp"
+#include "hapto/device/model/kinematics.hpp"
+#include "tests/device/test_models.hpp"
 
 namespace hapto::device {
 namespace {

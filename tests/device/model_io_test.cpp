@@ -8,7 +8,7 @@
 
 #include <gtest/gtest.h>
 
-#include "hapto/device/model_io.hpp"
+#include "hapto/device/model/model_io.hpp"
 
 namespace hapto::device {
 namespace {

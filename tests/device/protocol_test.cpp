@@ -17,8 +17,8 @@
 
 #include <gtest/gtest.h>
 
-#include "hapto/device/protocol.hpp"
-#include "test_models.hpp"
+#include "hapto/device/serial/protocol.hpp"
+#include "tests/device/test_models.hpp"
 
 namespace hapto::device::protocol {
 namespace {

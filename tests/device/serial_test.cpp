@@ -36,13 +36,13 @@
 
 #include <gtest/gtest.h>
 
-#include "emulator_process.hpp"
-#include "hapto/device/clock.hpp"
-#include "hapto/device/kinematics.hpp"
-#include "hapto/device/reference_dynamics.hpp"
-#include "hapto/device/serial_device.hpp"
-#include "hapto/device/sim_device.hpp"
-#include "test_models.hpp"
+#include "hapto/core/clock.hpp"
+#include "hapto/device/model/kinematics.hpp"
+#include "hapto/device/model/reference_dynamics.hpp"
+#include "hapto/device/serial/serial_device.hpp"
+#include "hapto/device/sim/sim_device.hpp"
+#include "tests/device/emulator_process.hpp"
+#include "tests/device/test_models.hpp"
 
 extern char** environ;
 

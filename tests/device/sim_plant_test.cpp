@@ -14,11 +14,11 @@
 #include <gtest/gtest.h>
 #include <Eigen/Eigenvalues>
 
-#include "hapto/device/gravity.hpp"
-#include "hapto/device/reference_dynamics.hpp"
-#include "hapto/device/reference_model.hpp"
-#include "hapto/device/sim_device.hpp"
-#include "test_models.hpp"
+#include "hapto/device/model/gravity.hpp"
+#include "hapto/device/model/reference_dynamics.hpp"
+#include "hapto/device/model/reference_model.hpp"
+#include "hapto/device/sim/sim_device.hpp"
+#include "tests/device/test_models.hpp"
 
 namespace hapto::device {
 namespace {

@@ -5,8 +5,8 @@
 
 #include <Eigen/Core>
 
-#include "hapto/device/model_io.hpp"
-#include "hapto/device/workspace.hpp"
+#include "hapto/device/model/model_io.hpp"
+#include "hapto/device/model/workspace.hpp"
 
 namespace hapto::device::testing {
 

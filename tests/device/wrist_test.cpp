@@ -7,7 +7,7 @@
 #include <gtest/gtest.h>
 #include <Eigen/Geometry>
 
-#include "hapto/device/wrist.hpp"
+#include "hapto/device/model/wrist.hpp"
 
 namespace hapto::device {
 namespace {

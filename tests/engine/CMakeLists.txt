@@ -1,29 +1,22 @@
-hapto_test(engine_tests
+hapto_test(engine_tests hapto::engine
   proxy_test.cpp
   mesh_bvh_test.cpp
   haptic_loop_test.cpp
-  touch_test.cpp
   scene_test.cpp
   broadphase_test.cpp
   device_safety_test.cpp)
-target_link_libraries(engine_tests PRIVATE hapto::engine)
 
 # the dual-rate engine: Bullet beside the haptic loop, recording and replay
-hapto_test(dual_rate_tests dual_rate_test.cpp)
-target_link_libraries(dual_rate_tests PRIVATE hapto::engine)
+hapto_test(dual_rate_tests hapto::engine dual_rate_test.cpp)
 
 # its own binary: it replaces the global operator new to count allocations
-hapto_test(tick_alloc_tests tick_alloc_test.cpp)
-target_link_libraries(tick_alloc_tests PRIVATE hapto::engine)
+hapto_test(tick_alloc_tests hapto::engine tick_alloc_test.cpp)
 
 # FCL (with libccd) as an independent oracle
 find_package(fcl REQUIRED)
-hapto_test(fcl_oracle_tests fcl_oracle_test.cpp)
-target_link_libraries(fcl_oracle_tests PRIVATE hapto::engine fcl)
+hapto_test(fcl_oracle_tests hapto::engine fcl_oracle_test.cpp)
+target_link_libraries(fcl_oracle_tests PRIVATE fcl)
 
-# mesh import robustness (its own file)
-include(${CMAKE_CURRENT_SOURCE_DIR}/mesh_import.cmake OPTIONAL)
-
-# the virtual-wall passivity bench
-hapto_test(passivity_tests passivity_test.cpp)
-target_link_libraries(passivity_tests PRIVATE hapto::engine)
+# mesh import: readers, cleaning figures, the robustness run over assimp's test models
+hapto_test(mesh_import_tests hapto::engine mesh_import_test.cpp mesh_import_robustness_test.cpp
+           mesh_import_refs_test.cpp)

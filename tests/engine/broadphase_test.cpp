@@ -10,8 +10,8 @@
 
 #include <gtest/gtest.h>
 
-#include "hapto/engine/haptic_world.hpp"
-#include "hapto/engine/mesh_bvh.hpp"
+#include "hapto/engine/geometry/mesh_bvh.hpp"
+#include "hapto/engine/haptics/haptic_world.hpp"
 
 namespace hapto::engine {
 namespace {

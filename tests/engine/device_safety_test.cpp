@@ -23,12 +23,12 @@
 
 #include <gtest/gtest.h>
 
-#include "hapto/device/kinematics.hpp"
-#include "hapto/device/model_io.hpp"
-#include "hapto/device/protocol.hpp"
-#include "hapto/device/sim_device.hpp"
-#include "hapto/engine/haptic_loop.hpp"
-#include "hapto/engine/mesh_import.hpp"
+#include "hapto/device/model/kinematics.hpp"
+#include "hapto/device/model/model_io.hpp"
+#include "hapto/device/serial/protocol.hpp"
+#include "hapto/device/sim/sim_device.hpp"
+#include "hapto/engine/haptics/haptic_loop.hpp"
+#include "hapto/engine/scene/mesh_import.hpp"
 
 namespace hapto::engine {
 namespace {

@@ -18,14 +18,14 @@
 
 #include <gtest/gtest.h>
 
-#include "cli/scene_run.hpp"
-#include "hapto/device/clock.hpp"
-#include "hapto/device/model_io.hpp"
-#include "hapto/device/sim_device.hpp"
-#include "hapto/device/yaml_reader.hpp"
-#include "hapto/engine/engine.hpp"
-#include "hapto/engine/mass_properties.hpp"
-#include "hapto/engine/replay.hpp"
+#include "hapto/core/clock.hpp"
+#include "hapto/core/yaml_reader.hpp"
+#include "hapto/device/model/model_io.hpp"
+#include "hapto/device/sim/sim_device.hpp"
+#include "hapto/engine/geometry/mass_properties.hpp"
+#include "hapto/engine/runtime/engine.hpp"
+#include "hapto/engine/runtime/replay.hpp"
+#include "hapto/engine/scene/scene_device.hpp"
 
 namespace hapto::engine {
 namespace {
@@ -49,13 +49,7 @@ const char* kPush =
 
 // the simulated device with the scene's scripted hand, on virtual or real time
 std::unique_ptr<device::SimDevice> device_for(const SceneModel& scene, bool virtual_time = true) {
-  device::SimDef sd;
-  sd.virtual_time = virtual_time;
-  sd.start_position = scene.def.run.hand.front().position_m;
-  auto dev = std::make_unique<device::SimDevice>(device::default_device_model(), sd);
-  dev->open();
-  dev->set_hand(cli::scripted_hand(scene.def.run));
-  return dev;
+  return open_scene_sim_device(scene, device::default_device_model(), virtual_time);
 }
 
 // the scene on its simulated device for `seconds` of virtual time, recorded to path

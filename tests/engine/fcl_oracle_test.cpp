@@ -11,8 +11,8 @@
 #include <fcl/fcl.h>
 #include <gtest/gtest.h>
 
-#include "hapto/engine/mesh_import.hpp"
-#include "hapto/engine/proxy.hpp"
+#include "hapto/engine/haptics/proxy.hpp"
+#include "hapto/engine/scene/mesh_import.hpp"
 
 namespace hapto::engine {
 namespace {

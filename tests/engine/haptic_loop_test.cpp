@@ -16,10 +16,10 @@
 #include <gtest/gtest.h>
 #include <Eigen/LU>
 
-#include "hapto/device/kinematics.hpp"
-#include "hapto/device/model_io.hpp"
-#include "hapto/device/sim_device.hpp"
-#include "hapto/engine/haptic_loop.hpp"
+#include "hapto/device/model/kinematics.hpp"
+#include "hapto/device/model/model_io.hpp"
+#include "hapto/device/sim/sim_device.hpp"
+#include "hapto/engine/haptics/haptic_loop.hpp"
 
 namespace hapto::engine {
 namespace {

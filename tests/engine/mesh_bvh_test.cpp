@@ -16,7 +16,7 @@
 
 #include <gtest/gtest.h>
 
-#include "hapto/engine/mesh_bvh.hpp"
+#include "hapto/engine/geometry/mesh_bvh.hpp"
 
 namespace hapto::engine {
 namespace {

@@ -14,8 +14,8 @@
 
 #include <gtest/gtest.h>
 
-#include "hapto/device/yaml_reader.hpp"
-#include "hapto/engine/mesh_import.hpp"
+#include "hapto/core/yaml_reader.hpp"
+#include "hapto/engine/scene/mesh_import.hpp"
 #include "tests/engine/mesh_refusal.hpp"
 #include "tests/fifo_writer.hpp"
 #include "tests/scratch_dir.hpp"

@@ -21,8 +21,8 @@
 
 #include <gtest/gtest.h>
 
-#include "hapto/device/yaml_reader.hpp"
-#include "hapto/engine/mesh_import.hpp"
+#include "hapto/core/yaml_reader.hpp"
+#include "hapto/engine/scene/mesh_import.hpp"
 
 namespace hapto::engine {
 namespace {

@@ -3,8 +3,8 @@
 
 #include <string>
 
-#include "hapto/device/yaml_reader.hpp"
-#include "hapto/engine/mesh_import.hpp"
+#include "hapto/core/yaml_reader.hpp"
+#include "hapto/engine/scene/mesh_import.hpp"
 
 namespace hapto::engine::test_support {
 

@@ -6,7 +6,7 @@
 
 #include <gtest/gtest.h>
 
-#include "hapto/engine/proxy.hpp"
+#include "hapto/engine/haptics/proxy.hpp"
 
 namespace hapto::engine {
 namespace {

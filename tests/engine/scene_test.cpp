@@ -12,8 +12,8 @@
 
 #include <gtest/gtest.h>
 
-#include "hapto/device/yaml_reader.hpp"
-#include "hapto/engine/scene_model.hpp"
+#include "hapto/core/yaml_reader.hpp"
+#include "hapto/engine/scene/scene_model.hpp"
 
 namespace hapto::engine {
 namespace {

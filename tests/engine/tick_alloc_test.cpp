@@ -13,11 +13,11 @@
 
 #include <gtest/gtest.h>
 
-#include "hapto/device/model_io.hpp"
-#include "hapto/device/sim_device.hpp"
-#include "hapto/engine/haptic_loop.hpp"
-#include "hapto/engine/proxy.hpp"
-#include "hapto/engine/recording.hpp"
+#include "hapto/device/model/model_io.hpp"
+#include "hapto/device/sim/sim_device.hpp"
+#include "hapto/engine/haptics/haptic_loop.hpp"
+#include "hapto/engine/haptics/proxy.hpp"
+#include "hapto/engine/haptics/recording.hpp"
 
 namespace {
 std::atomic<long> g_allocations{0};

@@ -16,7 +16,7 @@
 
 #include <Eigen/Core>
 
-#include "hapto/device/model.hpp"
+#include "hapto/device/model/model.hpp"
 
 namespace hapto::device {
 

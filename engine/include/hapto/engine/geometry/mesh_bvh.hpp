@@ -1,0 +1,61 @@
+// mesh_bvh.hpp: the per-tick mesh queries, on Embree 3 (robust mode).
+//
+// Built once from a TriangleMesh (the mesh is copied into Embree's buffers); queries are
+// const, thread-safe, allocation-free and never throw. Embree works in single
+// precision; callers keep their own tolerances relative to the mesh scale.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+
+#include <Eigen/Core>
+
+#include "hapto/engine/geometry/triangle_mesh.hpp"
+
+namespace hapto::engine {
+
+struct RayHit {
+  bool hit = false;
+  double t = 0.0;  // along the segment, in [0, 1]
+  std::uint32_t triangle = 0;
+  Eigen::Vector3d normal = Eigen::Vector3d::Zero();  // unit face normal (winding)
+  double u = 0.0, v = 0.0;  // barycentric: point = (1-u-v) v0 + u v1 + v v2
+};
+
+struct ClosestPoint {
+  bool found = false;
+  double distance = 0.0;
+  std::uint32_t triangle = 0;
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();
+};
+
+class MeshBvh {
+ public:
+  // throws std::runtime_error when Embree cannot be initialised or the mesh is empty
+  explicit MeshBvh(const TriangleMesh& mesh);
+  ~MeshBvh();
+  MeshBvh(const MeshBvh&) = delete;
+  MeshBvh& operator=(const MeshBvh&) = delete;
+
+  // first triangle crossed by the segment a -> b
+  RayHit cast(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const noexcept;
+  // closest point on the mesh within max_distance of p
+  ClosestPoint closest(const Eigen::Vector3d& p, double max_distance) const noexcept;
+
+  const TriangleMesh& mesh() const noexcept { return mesh_; }
+  double build_ms() const noexcept { return build_ms_; }
+  std::size_t memory_bytes() const noexcept { return memory_bytes_; }
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  TriangleMesh mesh_;
+  double build_ms_ = 0.0;
+  std::size_t memory_bytes_ = 0;
+};
+
+// closest point to p on triangle abc (Ericson, Real-Time Collision Detection 5.1.5)
+Eigen::Vector3d closest_on_triangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
+                                    const Eigen::Vector3d& b, const Eigen::Vector3d& c) noexcept;
+
+}  // namespace hapto::engine

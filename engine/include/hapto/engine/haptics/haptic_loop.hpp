@@ -1,0 +1,234 @@
+// haptic_loop.hpp: the 1 kHz haptic tick and the thread that runs it.
+//
+// Each tick: device read -> forward kinematics -> workspace map -> proxy -> force ->
+// torque tau = J^T F + G(alpha) -> device write. No heap allocation, no locks, no
+// exceptions, bounded work; every fault becomes a counted event and zero force. The loop
+// runs on its own thread at absolute deadlines (clock_nanosleep, TIMER_ABSTIME), or,
+// when the device runs on virtual time, steps the device's clock instead of sleeping.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "hapto/core/triple_buffer.hpp"
+#include "hapto/device/device.hpp"
+#include "hapto/device/model/gravity.hpp"
+#include "hapto/engine/haptics/haptic_bodies.hpp"
+#include "hapto/engine/haptics/haptic_world.hpp"
+#include "hapto/engine/haptics/passivity_control.hpp"
+#include "hapto/engine/haptics/proxy.hpp"
+#include "hapto/engine/haptics/recording.hpp"
+#include "hapto/engine/haptics/tick_stats.hpp"
+
+namespace hapto::engine {
+
+// device frame D -> world frame W: p_W = offset + rotation * (scale * p_D)
+struct WorkspaceMap {
+  double scale = 1.0;
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d offset = Eigen::Vector3d::Zero();  // [m]
+};
+
+struct HapticLoopDef {
+  double rate_hz = 1000.0;  // 500 .. 4000
+  WorkspaceMap workspace;
+  ProxyDef proxy;
+  bool gravity_compensation = true;
+  double force_ramp_s = 0.5;          // forces fade in over this after start, and again
+                                      // after a fault kept them off [s]
+  double fade_in_after_off_s = 0.01;  // off longer than this (a stall, a watchdog hold,
+                                      // not one late frame): fade in again [s]
+  double force_ramp_down_s = 0.2;     // and out over this when a stop is asked for [s]
+  double max_force_n = 20.0;          // clipped before the torques [N]
+  int watchdog_missed_deadlines = 5;  // consecutive misses that turn force off
+  double compute_budget_s = 0.8e-3;   // a tick computing longer turns force off [s]
+                                      // (real time only: virtual-time runs stay repeatable)
+  double max_speed_m_per_s = 3.0;     // runaway handle speed that turns force off
+  // joint rates beyond this are no hand's, nor any motor's (the delta7's motors would turn
+  // at 57,000 rpm): a fault, like an angle beyond the joint limits; a fast hand is the
+  // runaway check's
+  double max_joint_rate_rad_per_s = 500.0;
+  double watchdog_hold_s = 0.2;   // force stays off this long after an event [s]
+  double gripper_lever_m = 0.02;  // finger force -> gripper sector torque [m]
+  // real-time thread settings, each tried and reported
+  bool sched_fifo = true;
+  int fifo_priority = 80;
+  int cpu = -1;  // pin to this CPU (-1: no pinning)
+  bool lock_memory = true;
+  // time-domain passivity control on the environment's force (walls, meshes, bodies,
+  // the grasp coupling: one port at the handle), off by default
+  PassivityControlDef passivity;
+  // dynamic bodies felt at the haptic rate, and grasping them with the gripper
+  std::vector<HapticBodyLink> bodies;
+  GraspDef grasp;
+};
+
+// what other threads send the haptic thread (latest value wins)
+struct HapticInput {
+  double gripper_force_n = 0.0;  // squeeze the fingers feel (e.g. from a grasp) [N]
+};
+
+// what the haptic thread publishes each tick (for the physics/graphics thread)
+struct HapticState {
+  double t = 0.0;
+  std::uint64_t tick = 0;
+  Eigen::Vector3d tool_W = Eigen::Vector3d::Zero();
+  Eigen::Vector3d tool_v_W = Eigen::Vector3d::Zero();  // [m/s]
+  Eigen::Vector3d proxy_W = Eigen::Vector3d::Zero();
+  Eigen::Vector3d force_W = Eigen::Vector3d::Zero();  // on the hand [N]
+  Eigen::Vector3d tau = Eigen::Vector3d::Zero();      // commanded joint torques [N m]
+  double gripper_angle = 0.0;                         // [rad]
+  double gripper_tau = 0.0;                           // commanded gripper torque [N m]
+  bool in_contact = false;
+  bool force_enabled = false;
+  int grasped_body = -1;            // body held by the gripper (-1: none)
+  std::uint64_t poses_step = 0;     // physics step of the body poses this tick used
+  double force_scale = 0.0;         // ramps and clipping applied to the force
+  double passivity_energy_j = 0.0;  // observed energy into the environment (PC on) [J]
+  double passivity_damping = 0.0;   // the damping the controller added this tick [N s/m]
+};
+
+struct LoopCounters {
+  std::uint64_t ticks = 0;
+  std::uint64_t missed_deadlines = 0;
+  std::uint64_t watchdog_events = 0;  // force turned off by the watchdog
+  std::uint64_t budget_overruns = 0;
+  std::uint64_t non_finite = 0;          // NaN/Inf anywhere in the tick
+  std::uint64_t runaway = 0;             // speed limit events
+  std::uint64_t device_faults = 0;       // read failed or a fault bit
+  std::uint64_t kinematic_faults = 0;    // forward kinematics failed (no pose)
+  std::uint64_t joint_limit_faults = 0;  // an angle beyond its limits or a rate beyond a hand's
+  std::uint64_t served_ticks = 0;        // ticks whose read gave a valid sample
+  std::uint64_t started_inside = 0;      // objects the hand was inside when the proxy was placed
+};
+
+// what the real-time set-up achieved ("ok" or the reason)
+struct RealtimeReport {
+  std::string sched_fifo, affinity, memory_lock;
+};
+
+class HapticLoop {
+ public:
+  HapticLoop(device::Device& device, const HapticWorld& world, HapticLoopDef def = {});
+  ~HapticLoop();
+  HapticLoop(const HapticLoop&) = delete;
+  HapticLoop& operator=(const HapticLoop&) = delete;
+
+  // one tick (the thread calls this; tests and virtual-time runs may call it directly)
+  void tick() noexcept;
+
+  // fade the force out over force_ramp_down_s (any thread: e.g. on SIGINT); ramped_down()
+  // turns true once it is zero
+  void request_ramp_down() noexcept { ramp_down_requested_.store(true); }
+  bool ramped_down() const noexcept { return ramped_down_.load(); }
+
+  // the thread: start() returns once it runs; stop() ramps force to zero and joins
+  void start();
+  void stop() noexcept;
+  bool running() const noexcept { return running_.load(); }
+
+  // read on the haptic thread, or after stop()
+  const LoopCounters& counters() const noexcept { return counters_; }
+  const DurationHistogram& compute_time() const noexcept { return compute_; }
+  const DurationHistogram& period() const noexcept { return period_; }
+  const HapticState& state() const noexcept { return state_; }
+  // device time spanned by the ticks whose read was valid (the device time served) [s]
+  double served_device_time() const noexcept {
+    return t_start_ >= 0.0 ? t_last_served_ - t_start_ : 0.0;
+  }
+  // per object: the hand was inside it when the proxy was placed (its force stayed off
+  // until the hand came out), for the run's warnings
+  bool started_inside(int object) const noexcept {
+    return object >= 0 && object < static_cast<int>(started_inside_.size()) &&
+           started_inside_[static_cast<std::size_t>(object)] != 0;
+  }
+  // place the proxy at the hand again on the next tick (a reset, or a changed world): an
+  // object the hand is then inside is not felt until the hand leaves it
+  void reset_proxy() noexcept { proxy_placed_ = false; }
+  // the device time of the latest tick, safe to read from any thread while it runs [s]
+  double device_time_now() const noexcept { return t_now_.load(std::memory_order_relaxed); }
+  // device time of the first tick the device served (-1 before it) [s]
+  double first_tick_time() const noexcept { return t_start_; }
+  const ProxyState& proxy() const noexcept { return proxy_; }
+  const RealtimeReport& realtime() const noexcept { return rt_; }
+  // the haptic thread's own copy of the world (bodies move in it)
+  const HapticWorld& world() const noexcept { return world_; }
+  HapticBodies& bodies() noexcept { return bodies_; }
+  const HapticBodies& bodies() const noexcept { return bodies_; }
+  // latest state for other threads, and their inputs to the tick
+  TripleBuffer<HapticState>& mailbox() noexcept { return mailbox_; }
+  TripleBuffer<HapticInput>& inbox() noexcept { return inbox_; }
+
+  // record every tick (set before start(); the recorder outlives the loop's run)
+  void set_recorder(Recorder* recorder) noexcept { recorder_ = recorder; }
+  // turn force off for watchdog_hold_s as the watchdog does (replay, fault tests)
+  void trip_watchdog() noexcept;
+
+  // inject the time a tick took on top of its real compute (fault tests) [s]
+  void inject_compute_delay(double seconds) noexcept { injected_delay_s_ = seconds; }
+
+ private:
+  void run() noexcept;
+  void setup_realtime();
+  double ramp_down_factor(bool requested) noexcept;  // 1 .. 0 over force_ramp_down_s
+  // the faults of a sample before any force: a failed read, a fault bit, angles or rates
+  // beyond the limits; counts them and returns true when the tick must send zero
+  bool sample_faulted(bool read_ok) noexcept;
+  // a free proxy at the hand, with no constraint planes
+  void restart_proxy_at(const Eigen::Vector3d& p_W) noexcept;
+  // the proxy at the hand, with every object the hand is inside turned off
+  void place_proxy(const Eigen::Vector3d& p_W) noexcept;
+  // turns an object the hand started inside back on once the hand is out of it
+  void release_objects_left(const Eigen::Vector3d& p_W) noexcept;
+
+  device::Device& device_;
+  HapticWorld world_;
+  HapticBodies bodies_;
+  HapticLoopDef def_;
+  device::LumpedGravity gravity_;
+  PassivityController pc_;
+  double period_s_;
+
+  // per-thread state, preallocated
+  device::JointSample sample_;
+  ProxyState proxy_;
+  HapticState state_;
+  LoopCounters counters_;
+  DurationHistogram compute_, period_;
+  RealtimeReport rt_;
+  TripleBuffer<HapticState> mailbox_;
+  TripleBuffer<HapticInput> inbox_;
+  HapticInput input_;
+  double t_start_ = -1.0;        // device time of the first tick [s]
+  double t_last_served_ = -1.0;  // device time of the latest valid sample [s]
+  Eigen::Vector3d last_p_D_ = Eigen::Vector3d::Zero();  // the last pose FK gave [m]
+  double ramp_start_ = -1.0;          // device time the force last began to fade in [s]
+  double last_force_t_ = -1.0;        // device time of the last tick that sent torque [s]
+  std::vector<char> inside_;          // per object: the hand is inside, its force is off
+  std::vector<char> started_inside_;  // per object: inside_ was ever set
+  int inside_count_ = 0;              // objects in inside_
+  double last_tick_wall_ = -1.0;
+  double disabled_until_ = -1.0;  // watchdog hold [device time]
+  int consecutive_misses_ = 0;
+  bool proxy_placed_ = false;
+  bool virtual_time_ = false;  // the device steps a simulated clock: no wall-clock checks
+  double injected_delay_s_ = 0.0;
+  double ramp_down_start_ = -1.0;  // device time the stop ramp began
+  Recorder* recorder_ = nullptr;
+  std::uint32_t next_flags_ = 0;  // record flags for the next tick
+  std::atomic<bool> ramp_down_requested_{false};
+  std::atomic<bool> ramped_down_{false};
+  std::atomic<double> t_now_{0.0};
+
+  std::thread thread_;
+  std::atomic<bool> running_{false};
+  std::atomic<bool> stop_requested_{false};
+};
+
+}  // namespace hapto::engine

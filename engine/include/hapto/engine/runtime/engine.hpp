@@ -1,0 +1,128 @@
+// engine.hpp: the dual-rate engine: the 1 kHz haptic loop beside Bullet and frames.
+//
+// Two threads in real time: the haptic thread (HapticLoop) and a physics/graphics thread
+// that steps Bullet at a fixed step and hands a snapshot to the frame sink at the frame
+// rate. They share nothing but latest-value mailboxes: body poses one way, impulse sums
+// and the haptic state the other; the haptic thread never waits, and a stalled physics
+// thread only makes the bodies stand still for the hand. In virtual time one thread runs
+// both on a fixed interleaving (physics steps as their time comes due after each haptic
+// tick), which is repeatable bit for bit.
+#pragma once
+
+#include <atomic>
+#include <functional>
+#include <memory>
+#include <string>
+#include <thread>
+
+#include "hapto/device/device.hpp"
+#include "hapto/engine/haptics/body_exchange.hpp"
+#include "hapto/engine/haptics/haptic_loop.hpp"
+#include "hapto/engine/haptics/recording.hpp"
+#include "hapto/engine/haptics/tick_stats.hpp"
+#include "hapto/engine/runtime/physics_world.hpp"
+#include "hapto/engine/scene/scene_model.hpp"
+
+namespace hapto::engine {
+
+struct EngineDef {
+  HapticLoopDef haptic;  // see engine_def_for() for a scene's
+  PhysicsDef physics;
+  bool physics_enabled = true;
+  double frame_rate_hz = 30.0;  // frame sink calls per second (0: none)
+};
+
+// the scene's settings: haptic rate, workspace, physics step and gravity, frame rate
+EngineDef engine_def_for(const SceneModel& scene);
+
+// what the physics/graphics thread hands the frame sink
+struct FrameInput {
+  std::uint64_t frame = 0;
+  double t = 0.0;  // physics time [s]
+  HapticState haptic;
+  const BodyPoses* poses = nullptr;
+  const PhysicsWorld* physics = nullptr;  // for body names and links (read only)
+};
+using FrameSink = std::function<void(const FrameInput&)>;
+
+struct EngineCounters {
+  std::uint64_t physics_steps = 0;
+  std::uint64_t physics_dropped_steps = 0;  // steps skipped after a stall
+  std::uint64_t frames = 0;
+};
+
+class Engine {
+ public:
+  // the scene model and device outlive the engine
+  Engine(const SceneModel& scene, device::Device& device, EngineDef def);
+  ~Engine();
+  Engine(const Engine&) = delete;
+  Engine& operator=(const Engine&) = delete;
+
+  // called on the physics/graphics thread (or the virtual-time thread) per frame
+  void set_frame_sink(FrameSink sink) { sink_ = std::move(sink); }
+  // called there when the physics/graphics thread ends (release its GL context)
+  void set_frame_thread_end(std::function<void()> end) { frame_thread_end_ = std::move(end); }
+  // called with every haptic state the other thread sees: each tick in virtual time, at
+  // the physics rate in real time (for traces; it runs off the haptic thread)
+  void set_trace_sink(std::function<void(const HapticState&)> sink) { trace_ = std::move(sink); }
+  // record the run (ticks, steps) into a file drained by the engine
+  void record(const std::string& path, const std::string& scene_file,
+              const std::string& device_name);
+
+  // virtual time (a device on virtual time): run for `seconds` on this thread
+  void run_for(double seconds);
+  // real time: start both threads; stop() fades the force out, then joins them
+  void start();
+  void stop() noexcept;
+  // ask for a stop from anywhere (a signal handler may call it: it only stores a flag)
+  void request_stop() noexcept { loop_->request_ramp_down(); }
+  bool stopped() const noexcept { return loop_->ramped_down(); }
+
+  HapticLoop& haptic() noexcept { return *loop_; }
+  const HapticLoop& haptic() const noexcept { return *loop_; }
+  PhysicsWorld* physics() noexcept { return physics_.get(); }
+  const PhysicsWorld* physics() const noexcept { return physics_.get(); }
+  // read after stop() (or on the physics thread); physics_steps_now() any time
+  const EngineCounters& counters() const noexcept { return counters_; }
+  std::uint64_t physics_steps_now() const noexcept { return steps_now_.load(); }
+  const DurationHistogram& physics_step_time() const noexcept { return *step_time_; }
+  Recorder* recorder() noexcept { return recorder_.get(); }
+  // the recording could not be written (disk full...): the run went on without it
+  const std::string& recording_error() const noexcept { return recording_error_; }
+
+  // fault tests: the physics thread stops for this long at its next step [s]
+  void inject_physics_stall(double seconds) noexcept { stall_s_.store(seconds); }
+
+ private:
+  void physics_step() noexcept;  // one step: impulses in, step, poses out
+  void maybe_frame(double t) noexcept;
+  void take_haptic_state() noexcept;  // newest state from the mailbox, to the trace
+  void physics_thread() noexcept;
+  void drain_recording() noexcept;
+
+  const SceneModel& scene_;
+  device::Device& device_;
+  EngineDef def_;
+  std::unique_ptr<PhysicsWorld> physics_;
+  std::unique_ptr<HapticLoop> loop_;
+  std::unique_ptr<DurationHistogram> step_time_;
+  std::unique_ptr<Recorder> recorder_;
+  std::string recording_error_;
+  FrameSink sink_;
+  std::function<void()> frame_thread_end_;
+  std::function<void(const HapticState&)> trace_;
+  EngineCounters counters_;
+  // physics-thread state
+  BodyImpulses impulses_;
+  BodyPoses poses_;
+  HapticState haptic_state_;
+  double next_frame_t_ = 0.0;
+  double t_virtual_ = 0.0;
+  std::thread thread_;
+  std::atomic<bool> stop_physics_{false};
+  std::atomic<double> stall_s_{0.0};
+  std::atomic<std::uint64_t> steps_now_{0};
+};
+
+}  // namespace hapto::engine

@@ -1,0 +1,274 @@
+// recording.cpp: the recording file (little-endian, append-only records).
+//
+// "HAPTOREC" u32 version, then the header (strings as u32 length + bytes, doubles, u8),
+// then records: u8 tag ('T' tick, 'S' step) and its fields in a fixed order.
+#include "hapto/engine/haptics/recording.hpp"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <stdexcept>
+
+#include "hapto/core/yaml_reader.hpp"
+
+namespace hapto::engine {
+
+namespace {
+
+constexpr char kMagic[8] = {'H', 'A', 'P', 'T', 'O', 'R', 'E', 'C'};
+constexpr std::uint32_t kVersion = 1;
+// the largest recording read back: 6 h at 1 kHz [bytes]
+constexpr std::uintmax_t kMaxRecordingBytes = std::uintmax_t{4} << 30;
+
+// a fixed-size byte image of a record, built field by field
+struct Bytes {
+  unsigned char data[512];
+  std::size_t n = 0;
+  template <typename T>
+  void put(const T& v) {
+    std::memcpy(data + n, &v, sizeof v);
+    n += sizeof v;
+  }
+  void put3(const Eigen::Vector3d& v) {
+    for (int i = 0; i < 3; ++i) put(v[i]);
+  }
+};
+
+struct Reader {
+  const std::string& buf;
+  std::size_t at = 0;
+  bool ok = true;
+  template <typename T>
+  T get() {
+    T v{};
+    if (at + sizeof v > buf.size()) {
+      ok = false;
+      return v;
+    }
+    std::memcpy(&v, buf.data() + at, sizeof v);
+    at += sizeof v;
+    return v;
+  }
+  Eigen::Vector3d get3() {
+    Eigen::Vector3d v;
+    for (int i = 0; i < 3; ++i) v[i] = get<double>();
+    return v;
+  }
+  std::string str(std::size_t max_len) {
+    const auto len = get<std::uint32_t>();
+    if (!ok || len > max_len || at + len > buf.size()) {
+      ok = false;
+      return {};
+    }
+    std::string s(buf.data() + at, len);
+    at += len;
+    return s;
+  }
+};
+
+void encode(const TickRecord& r, Bytes& b) {
+  b.put('T');
+  b.put(r.tick);
+  b.put(r.sample.t);
+  b.put(r.sample.sequence);
+  b.put(r.sample.status);
+  b.put3(r.sample.alpha);
+  b.put3(r.sample.alpha_dot);
+  b.put3(r.sample.wrist);
+  b.put3(r.sample.wrist_dot);
+  b.put(r.sample.gripper);
+  b.put(r.sample.gripper_dot);
+  b.put3(r.sent.tau);
+  b.put(r.sent.gripper_tau);
+  b.put(r.poses_step);
+  b.put(r.flags);
+}
+
+void encode(const StepRecord& r, Bytes& b) {
+  b.put('S');
+  b.put(r.step);
+  b.put(r.impulses_tick);
+}
+
+// a device or a FIFO is written in place; a regular file (or a new one) is not
+bool written_in_place(const std::string& path) {
+  struct stat st {};
+  return ::stat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode);
+}
+
+}  // namespace
+
+Recorder::Recorder(const std::string& path, const RecordingHeader& h) : path_(path) {
+  if (written_in_place(path)) {
+    file_ = std::fopen(path.c_str(), "wb");
+  } else {
+    std::string temp = path + ".XXXXXX";
+    const int fd = ::mkstemp(temp.data());
+    if (fd >= 0) {
+      (void)::fchmod(fd, 0644);
+      file_ = ::fdopen(fd, "wb");
+      if (file_) {
+        temp_path_ = temp;
+      } else {
+        ::close(fd);
+        std::remove(temp.c_str());
+      }
+    }
+  }
+  if (!file_) {
+    throw std::runtime_error(path + ": cannot write the recording: " + std::strerror(errno));
+  }
+  std::vector<unsigned char> head(kMagic, kMagic + 8);
+  auto put = [&](const void* p, std::size_t n) {
+    const auto* c = static_cast<const unsigned char*>(p);
+    head.insert(head.end(), c, c + n);
+  };
+  put(&kVersion, 4);
+  for (const std::string* s : {&h.scene, &h.device}) {
+    const auto len = static_cast<std::uint32_t>(s->size());
+    put(&len, 4);
+    put(s->data(), s->size());
+  }
+  put(&h.haptic_rate_hz, 8);
+  put(&h.physics_step_s, 8);
+  const std::uint8_t physics = h.physics ? 1 : 0;
+  put(&physics, 1);
+  if (std::fwrite(head.data(), 1, head.size(), file_) != head.size() || std::fflush(file_) != 0) {
+    error_ = path + ": writing the recording failed: " + std::strerror(errno);
+  }
+}
+
+Recorder::~Recorder() { close(); }
+
+bool Recorder::drain() noexcept {
+  if (!file_) return error_.empty();
+  if (!error_.empty()) {
+    // a failed disk: keep emptying the rings so the threads never see them full
+    TickRecord t;
+    StepRecord s;
+    while (ticks_.pop(t)) {
+    }
+    while (steps_.pop(s)) {
+    }
+    return false;
+  }
+  Bytes b;
+  bool ok = true;
+  TickRecord t;
+  while (ok && ticks_.pop(t)) {
+    b.n = 0;
+    encode(t, b);
+    ok = std::fwrite(b.data, 1, b.n, file_) == b.n;
+  }
+  StepRecord s;
+  while (ok && steps_.pop(s)) {
+    b.n = 0;
+    encode(s, b);
+    ok = std::fwrite(b.data, 1, b.n, file_) == b.n;
+  }
+  if (ok) ok = std::fflush(file_) == 0;
+  if (!ok) error_ = path_ + ": writing the recording failed: " + std::strerror(errno);
+  return ok;
+}
+
+bool Recorder::close() noexcept {
+  if (!file_) return error_.empty();
+  bool ok = drain();
+  if (ok && !temp_path_.empty()) ok = ::fsync(::fileno(file_)) == 0;  // durable, then renamed
+  const bool closed = std::fclose(file_) == 0;
+  file_ = nullptr;
+  if (!closed || (!ok && error_.empty())) {
+    error_ = path_ + ": closing the recording failed: " + std::strerror(errno);
+  }
+  if (temp_path_.empty()) return error_.empty();
+  if (error_.empty() && std::rename(temp_path_.c_str(), path_.c_str()) != 0) {
+    error_ = path_ + ": renaming the recording into place failed: " + std::strerror(errno);
+  }
+  if (!error_.empty()) error_ += " (what was recorded is in " + temp_path_ + ")";
+  return error_.empty();
+}
+
+bool is_recording_file(const std::string& path) {
+  std::FILE* f = written_in_place(path) ? nullptr : std::fopen(path.c_str(), "rb");
+  if (!f) return false;
+  char head[sizeof kMagic] = {};
+  const bool ok = std::fread(head, 1, sizeof head, f) == sizeof head &&
+                  std::memcmp(head, kMagic, sizeof kMagic) == 0;
+  std::fclose(f);
+  return ok;
+}
+
+Recording read_recording(const std::string& path) {
+  // a regular file within the limit (InputError naming the path otherwise)
+  const std::string buf = read_input_file(path, kMaxRecordingBytes, "recording");
+  if (buf.size() < 12 || std::memcmp(buf.data(), kMagic, 8) != 0) {
+    throw InputError(path, 0, 0, "header", "not a hapto recording (no HAPTOREC header)");
+  }
+  Reader r{buf, 8};
+  const auto version = r.get<std::uint32_t>();
+  if (version != kVersion) {
+    throw InputError(
+        path, 0, 0, "version",
+        std::to_string(version) + " (this build reads " + std::to_string(kVersion) + ")");
+  }
+  Recording rec;
+  rec.header.scene = r.str(1 << 16);
+  rec.header.device = r.str(1 << 16);
+  rec.header.haptic_rate_hz = r.get<double>();
+  rec.header.physics_step_s = r.get<double>();
+  rec.header.physics = r.get<std::uint8_t>() != 0;
+  if (!r.ok) throw InputError(path, 0, 0, "header", "cut short");
+  // the rates the engine accepts (HapticLoopDef.rate_hz, PhysicsDef.step_s)
+  const auto check = [&](const char* field, double v, double lo, double hi, const char* unit) {
+    if (!(std::isfinite(v) && v >= lo && v <= hi)) {
+      char what[128];
+      std::snprintf(what, sizeof what, "%g is outside [%g, %g] %s (a corrupt recording)", v, lo, hi,
+                    unit);
+      throw InputError(path, 0, 0, field, what);
+    }
+  };
+  check("haptic_rate_hz", rec.header.haptic_rate_hz, 500.0, 4000.0, "Hz");
+  check("physics_step_s", rec.header.physics_step_s, 1e-6, 0.1, "s");
+  // records until the end; a record cut by a stop is dropped
+  while (r.at < buf.size()) {
+    const std::size_t start = r.at;
+    const char tag = r.get<char>();
+    if (tag == 'T') {
+      TickRecord t;
+      t.tick = r.get<std::uint64_t>();
+      t.sample.t = r.get<double>();
+      t.sample.sequence = r.get<std::uint32_t>();
+      t.sample.status = r.get<std::uint32_t>();
+      t.sample.alpha = r.get3();
+      t.sample.alpha_dot = r.get3();
+      t.sample.wrist = r.get3();
+      t.sample.wrist_dot = r.get3();
+      t.sample.gripper = r.get<double>();
+      t.sample.gripper_dot = r.get<double>();
+      t.sent.tau = r.get3();
+      t.sent.gripper_tau = r.get<double>();
+      t.poses_step = r.get<std::uint64_t>();
+      t.flags = r.get<std::uint32_t>();
+      if (r.ok) rec.ticks.push_back(t);
+    } else if (tag == 'S') {
+      StepRecord s;
+      s.step = r.get<std::uint64_t>();
+      s.impulses_tick = r.get<std::uint64_t>();
+      if (r.ok) rec.steps.push_back(s);
+    } else {
+      throw InputError(path, 0, 0, "byte " + std::to_string(start),
+                       "unknown record tag (a corrupt recording)");
+    }
+    if (!r.ok) {
+      rec.truncated = true;
+      break;
+    }
+  }
+  return rec;
+}
+
+}  // namespace hapto::engine

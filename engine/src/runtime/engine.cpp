@@ -1,0 +1,188 @@
+// engine.cpp: the two threads (or one, in virtual time) and their exchange.
+#include "hapto/engine/runtime/engine.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "hapto/core/clock.hpp"
+
+namespace hapto::engine {
+
+EngineDef engine_def_for(const SceneModel& scene) {
+  EngineDef d;
+  d.haptic.rate_hz = scene.def.run.haptic_rate_hz;
+  d.haptic.workspace = scene.def.workspace;
+  d.haptic.passivity = scene.def.passivity;
+  d.physics_enabled = scene.def.physics.enabled;
+  d.physics.step_s = scene.def.physics.step_s;
+  d.physics.gravity = scene.def.physics.gravity_m_s2;
+  d.frame_rate_hz = scene.def.run.frame_rate_hz;
+  return d;
+}
+
+Engine::Engine(const SceneModel& scene, device::Device& device, EngineDef def)
+    : scene_(scene),
+      device_(device),
+      def_(std::move(def)),
+      step_time_(std::make_unique<DurationHistogram>()) {
+  if (!(def_.frame_rate_hz >= 0.0 && def_.frame_rate_hz <= 1000.0)) {
+    throw std::invalid_argument("EngineDef.frame_rate_hz must be within 0 .. 1000");
+  }
+  // the physics world first: the haptic loop needs its bodies (a scene without dynamic
+  // bodies has nothing for Bullet to move, so it gets none)
+  bool any_dynamic = false;
+  for (const ObjectDef& o : scene_.def.objects) any_dynamic = any_dynamic || o.body.dynamic;
+  if (def_.physics_enabled && any_dynamic) {
+    physics_ = std::make_unique<PhysicsWorld>(scene_, def_.physics);
+    def_.haptic.bodies = physics_->haptic_links();
+  } else {
+    def_.haptic.bodies.clear();
+  }
+  loop_ = std::make_unique<HapticLoop>(device_, *scene_.world, def_.haptic);
+  // the haptic side starts from the bodies' initial poses
+  if (physics_) {
+    physics_->write_poses(poses_);
+    loop_->bodies().poses_inbox().write(poses_);
+  }
+}
+
+Engine::~Engine() {
+  stop();
+  if (recorder_) recorder_->close();
+}
+
+void Engine::record(const std::string& path, const std::string& scene_file,
+                    const std::string& device_name) {
+  RecordingHeader h;
+  h.scene = scene_file;
+  h.device = device_name;
+  h.haptic_rate_hz = def_.haptic.rate_hz;
+  h.physics_step_s = def_.physics.step_s;
+  h.physics = physics_ != nullptr;
+  recorder_ = std::make_unique<Recorder>(path, h);
+  loop_->set_recorder(recorder_.get());
+}
+
+void Engine::drain_recording() noexcept {
+  if (!recorder_ || !recording_error_.empty()) return;
+  if (!recorder_->drain()) recording_error_ = recorder_->error();
+}
+
+void Engine::physics_step() noexcept {
+  const double t0 = monotonic_seconds();
+  // the impulse sums the hand has given so far; the step applies what is new
+  loop_->bodies().impulses_outbox().read(impulses_);
+  physics_->step(&impulses_);
+  physics_->write_poses(poses_);
+  loop_->bodies().poses_inbox().write(poses_);
+  ++counters_.physics_steps;
+  steps_now_.store(counters_.physics_steps, std::memory_order_relaxed);
+  if (recorder_) recorder_->push_step({physics_->steps(), impulses_.tick});
+  step_time_->record(monotonic_seconds() - t0);
+}
+
+void Engine::take_haptic_state() noexcept {
+  if (!loop_->mailbox().read(haptic_state_) || !trace_) return;
+  try {
+    trace_(haptic_state_);
+  } catch (...) {
+    // a failing trace (out of memory) must not stop the run
+  }
+}
+
+void Engine::maybe_frame(double t) noexcept {
+  if (def_.frame_rate_hz <= 0.0 || t + 1e-12 < next_frame_t_) return;
+  next_frame_t_ += 1.0 / def_.frame_rate_hz;
+  if (next_frame_t_ <= t) next_frame_t_ = t + 1.0 / def_.frame_rate_hz;  // fell behind
+  FrameInput in;
+  in.frame = counters_.frames++;
+  in.t = t;
+  in.haptic = haptic_state_;
+  in.poses = physics_ ? &poses_ : nullptr;
+  in.physics = physics_.get();
+  if (sink_) {
+    try {
+      sink_(in);
+    } catch (...) {
+      // a failing frame sink must not take the physics thread (or the hand) with it
+    }
+  }
+}
+
+void Engine::run_for(double seconds) {
+  if (!device_.advance(0.0)) {
+    throw std::logic_error("Engine::run_for needs a device on virtual time");
+  }
+  const double T = 1.0 / def_.haptic.rate_hz;
+  const long ticks = std::lround(seconds / T);
+  for (long k = 0; k < ticks; ++k) {
+    // a haptic tick, then every physics step whose time has come, then a frame if due
+    loop_->tick();
+    device_.advance(T);
+    t_virtual_ += T;
+    take_haptic_state();
+    while (physics_ && physics_->time() + def_.physics.step_s <= t_virtual_ + 1e-9) {
+      physics_step();
+    }
+    maybe_frame(t_virtual_);
+    if ((k & 63) == 63) drain_recording();
+  }
+  drain_recording();
+}
+
+void Engine::physics_thread() noexcept {
+  const double h = def_.physics.step_s;
+  const double t0 = monotonic_seconds();
+  double next = t0 + h;
+  while (!stop_physics_.load(std::memory_order_relaxed)) {
+    const double stall = stall_s_.exchange(0.0);
+    if (stall > 0.0) sleep_until_seconds(monotonic_seconds() + stall);
+    const double now = monotonic_seconds();
+    if (now < next) {
+      sleep_until_seconds(next);
+      continue;
+    }
+    // the steps due since the last pass; far behind (a stall or a slow frame) the
+    // schedule restarts instead of racing to catch up
+    int due = static_cast<int>((now - next) / h) + 1;
+    if (due > 50) {
+      counters_.physics_dropped_steps += static_cast<std::uint64_t>(due - 1);
+      due = 1;
+      next = now;
+    }
+    take_haptic_state();
+    for (int i = 0; i < due && physics_; ++i) physics_step();
+    next += due * h;
+    maybe_frame(monotonic_seconds() - t0);
+    drain_recording();
+  }
+  if (frame_thread_end_) {
+    try {
+      frame_thread_end_();
+    } catch (...) {
+    }
+  }
+}
+
+void Engine::start() {
+  loop_->start();
+  stop_physics_.store(false);
+  thread_ = std::thread([this] { physics_thread(); });
+}
+
+void Engine::stop() noexcept {
+  if (loop_->running()) {
+    // fade the force out first (bounded: the ramp, plus a margin)
+    loop_->request_ramp_down();
+    const double until = monotonic_seconds() + def_.haptic.force_ramp_down_s + 0.5;
+    while (!loop_->ramped_down() && monotonic_seconds() < until) {
+      sleep_until_seconds(monotonic_seconds() + 1e-3);
+    }
+  }
+  loop_->stop();
+  stop_physics_.store(true);
+  if (thread_.joinable()) thread_.join();
+  drain_recording();
+}
+
+}  // namespace hapto::engine

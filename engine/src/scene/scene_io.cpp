@@ -1,0 +1,277 @@
+// scene_io.cpp: YAML -> SceneDef, every key checked and located.
+#include <cmath>
+#include <filesystem>
+#include <limits>
+
+#include "hapto/core/yaml_reader.hpp"
+#include "hapto/engine/scene/scene_def.hpp"
+
+namespace hapto::engine {
+
+namespace {
+
+constexpr double kLen = 100.0;      // [m] bound on positions and sizes
+constexpr double kStiffness = 1e6;  // [N/m]
+constexpr double kPi = 3.14159265358979323846;
+
+Eigen::Matrix3d rotation_deg(const Eigen::Vector3d& deg) {
+  // Rot(x) Rot(y) Rot(z), as the wrist of eq. (3)
+  return (Eigen::AngleAxisd(deg.x() * kPi / 180.0, Eigen::Vector3d::UnitX()) *
+          Eigen::AngleAxisd(deg.y() * kPi / 180.0, Eigen::Vector3d::UnitY()) *
+          Eigen::AngleAxisd(deg.z() * kPi / 180.0, Eigen::Vector3d::UnitZ()))
+      .toRotationMatrix();
+}
+
+// where key (or the map itself, when key is empty or absent) was written
+SourceLocation where(const MapReader& m, const std::string& key) {
+  SourceLocation at{m.file(), 0, 0, key.empty() ? m.path() : m.path() + "." + key};
+  m.locate(key, at.line, at.column);
+  return at;
+}
+
+// sim, sim:MODEL.yaml or serial:PATH, as hapto::device::open_device takes them
+void check_device_name(const MapReader& d, const std::string& name) {
+  const std::string kind = name.substr(0, name.find(':'));
+  if (kind != "sim" && kind != "serial") {
+    d.fail("name", "unknown device '" + name + "' (expected sim, sim:MODEL.yaml or serial:PATH)");
+  }
+  if (name == "sim:" || (kind == "serial" && name.size() <= 7)) {
+    d.fail("name", kind == "serial" ? "serial needs a path: serial:/dev/ttyACM0"
+                                    : "sim: needs a model file: sim:MODEL.yaml");
+  }
+}
+
+Eigen::Isometry3d read_pose(MapReader& o) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  if (!o.has("pose")) return X;
+  MapReader p = o.child("pose");
+  if (p.has("position_m")) X.translation() = p.vec3("position_m", -kLen, kLen, "m");
+  if (p.has("rotation_deg"))
+    X.linear() = rotation_deg(p.vec3("rotation_deg", -360.0, 360.0, "deg"));
+  p.finish();
+  return X;
+}
+
+Material read_material(MapReader m, bool& enabled) {
+  Material mat;
+  enabled = m.boolean_or("enabled", true);
+  mat.stiffness_n_per_m =
+      m.number_or("stiffness_n_per_m", mat.stiffness_n_per_m, 0.0, kStiffness, "N/m");
+  mat.damping_n_s_per_m = m.number_or("damping_n_s_per_m", 0.0, 0.0, 1e4, "N s/m");
+  mat.static_friction = m.number_or("static_friction", 0.0, 0.0, 10.0, "");
+  mat.dynamic_friction = m.number_or("dynamic_friction", mat.static_friction, 0.0, 10.0, "");
+  if (mat.dynamic_friction > mat.static_friction) {
+    m.fail("dynamic_friction", "must not exceed static_friction");
+  }
+  mat.force_shading = m.boolean_or("force_shading", false);
+  mat.two_sided = m.choice_or("faces", "both", {"both", "front"}) == "both";
+  m.finish();
+  return mat;
+}
+
+void read_object(MapReader o, ObjectDef& obj) {
+  obj.name = o.text("name");
+  // exactly one source: a mesh file, a generated mesh, or a primitive
+  const int sources = int(o.has("mesh")) + int(o.has("generated")) + int(o.has("primitive"));
+  if (sources != 1) o.fail("", "needs exactly one of mesh, generated or primitive");
+  if (o.has("mesh")) {
+    obj.source = ObjectDef::Source::mesh;
+    obj.mesh = o.text("mesh");
+    obj.mesh_at = where(o, "mesh");
+    obj.scale = o.number_or("scale", 1.0, 1e-9, 1e6, "");
+    obj.up_axis = o.choice_or("up_axis", "z", {"y", "z"})[0];
+  } else if (o.has("generated")) {
+    obj.source = ObjectDef::Source::generated;
+    MapReader g = o.child("generated");
+    obj.generated.shape = g.choice_or("shape", "organ", {"organ", "icosphere"});
+    obj.generated.radius_m = g.number_or("radius_m", 0.04, 1e-4, 10.0, "m");
+    obj.generated.subdivisions = g.has("subdivisions") ? g.integer("subdivisions", 0, 9) : 5;
+    obj.generated_at = where(g, g.has("subdivisions") ? "subdivisions" : "");
+    if (g.has("squash")) obj.generated.squash = g.vec3("squash", 0.05, 20.0, "");
+    obj.generated.bumps = g.number_or("bumps", 0.08, 0.0, 0.5, "");
+    obj.generated.seed = g.has("seed") ? g.integer("seed", 0, 1 << 30) : 1;
+    g.finish();
+  } else {
+    obj.source = ObjectDef::Source::primitive;
+    const std::string kind = o.choice_or("primitive", "box", {"sphere", "box", "capsule", "plane"});
+    PrimitiveDef& p = obj.primitive;
+    p.kind = kind == "sphere"    ? ShapeKind::sphere
+             : kind == "box"     ? ShapeKind::box
+             : kind == "capsule" ? ShapeKind::capsule
+                                 : ShapeKind::plane;
+    p.radius = o.number_or("radius_m", 0.01, 1e-5, kLen, "m");
+    if (o.has("half_extent_m")) p.half_extent = o.vec3("half_extent_m", 1e-5, kLen, "m");
+    p.half_length = o.number_or("half_length_m", 0.01, 0.0, kLen, "m");
+  }
+  obj.X_WO = read_pose(o);
+  obj.haptic = true;
+  if (o.has("haptic")) obj.material = read_material(o.child("haptic"), obj.haptic);
+  if (o.has("display")) {
+    MapReader d = o.child("display");
+    if (d.has("colour")) obj.display.colour = d.vec3("colour", 0.0, 1.0, "");
+    obj.display.mesh = d.text_or("mesh", "");
+    obj.display.texture = d.text_or("texture", "");
+    obj.display.mesh_at = where(d, "mesh");
+    obj.display.texture_at = where(d, "texture");
+    if (!obj.display.texture.empty() && obj.source != ObjectDef::Source::mesh) {
+      d.fail("texture", "a display texture needs a mesh file with UVs (" + obj.name +
+                            " is generated or a primitive)");
+    }
+    obj.display.decimate_to = d.has("decimate_to") ? d.integer("decimate_to", 0, 100000000) : 0;
+    d.finish();
+  }
+  if (o.has("body")) {
+    MapReader b = o.child("body");
+    obj.body.dynamic = b.boolean_or("dynamic", true);
+    obj.body.mass_kg = b.number_or("mass_kg", 0.0, 0.0, 1e4, "kg");
+    obj.body.density_kg_m3 = b.number_or("density_kg_m3", 0.0, 0.0, 1e5, "kg/m^3");
+    obj.body.shape = b.choice_or(
+        "shape", obj.source == ObjectDef::Source::primitive ? "primitive" : "convex_hull",
+        {"primitive", "static_mesh", "convex_hull", "compound", "box", "sphere"});
+    obj.body.at = where(b, "");
+    obj.body.shape_at = where(b, "shape");
+    if (obj.body.dynamic && obj.body.mass_kg <= 0.0 && obj.body.density_kg_m3 <= 0.0) {
+      b.fail("", "a dynamic body needs mass_kg or density_kg_m3");
+    }
+    if (obj.body.dynamic && obj.source == ObjectDef::Source::primitive &&
+        obj.primitive.kind == ShapeKind::plane) {
+      b.fail("", "a plane cannot be a dynamic body (it has no volume): leave out body");
+    }
+    b.finish();
+  }
+  o.finish();
+}
+
+}  // namespace
+
+SceneDef parse_scene_text(const std::string& text, const std::string& file_name) {
+  MapReader root = MapReader::from_text(text, file_name);
+  SceneDef s;
+  s.file = file_name;
+  s.name = root.text_or("name", std::filesystem::path(file_name).stem().string());
+  // assets resolve under the scene's folder unless an explicit root is given
+  const std::filesystem::path folder = std::filesystem::path(file_name).parent_path();
+  s.asset_root = (folder / root.text_or("asset_root", ".")).lexically_normal().string();
+  // objects
+  for (MapReader& o : root.maps("objects")) {
+    ObjectDef obj;
+    read_object(std::move(o), obj);
+    for (const ObjectDef& other : s.objects) {
+      if (other.name == obj.name) root.fail("objects", "two objects are named '" + obj.name + "'");
+    }
+    s.objects.push_back(std::move(obj));
+  }
+  // walls
+  for (MapReader& w : root.maps("walls")) {
+    WallDef wall;
+    wall.point = w.vec3("point_m", -kLen, kLen, "m");
+    wall.normal = w.vec3("normal", -1.0, 1.0, "");
+    if (wall.normal.norm() < 1e-6) w.fail("normal", "must not be zero");
+    wall.normal.normalize();
+    wall.material.stiffness_n_per_m = w.number("stiffness_n_per_m", 0.0, kStiffness, "N/m");
+    wall.material.damping_n_s_per_m = w.number_or("damping_n_s_per_m", 0.0, -1e4, 1e4, "N s/m");
+    w.finish();
+    s.walls.push_back(wall);
+  }
+  // the device and its workspace in the world
+  s.device_at = where(root, "device");
+  if (root.has("device")) {
+    MapReader d = root.child("device");
+    s.device = d.text_or("name", "sim");
+    check_device_name(d, s.device);
+    s.device_at = where(d, "name");
+    if (d.has("workspace")) {
+      MapReader ws = d.child("workspace");
+      s.workspace.scale = ws.number_or("scale", 1.0, 1e-3, 1e3, "");
+      if (ws.has("rotation_deg"))
+        s.workspace.rotation = rotation_deg(ws.vec3("rotation_deg", -360, 360, "deg"));
+      if (ws.has("offset_m")) s.workspace.offset = ws.vec3("offset_m", -kLen, kLen, "m");
+      ws.finish();
+    }
+    if (d.has("passivity_control")) {
+      MapReader pc = d.child("passivity_control");
+      s.passivity.enabled = pc.boolean_or("enabled", true);
+      s.passivity.max_damping_n_s_per_m = pc.number_or(
+          "max_damping_n_s_per_m", std::numeric_limits<double>::infinity(), 0.0, 1e6, "N s/m");
+      pc.finish();
+    }
+    d.finish();
+  }
+  // cameras and lights
+  for (MapReader& c : root.maps("cameras")) {
+    CameraDef cam;
+    cam.name = c.text_or("name", "camera" + std::to_string(s.cameras.size()));
+    cam.eye = c.vec3("eye_m", -kLen, kLen, "m");
+    cam.target = c.vec3("target_m", -kLen, kLen, "m");
+    if (c.has("up")) cam.up = c.vec3("up", -1.0, 1.0, "");
+    cam.fov_deg = c.number_or("fov_deg", 45.0, 1.0, 170.0, "deg");
+    if ((cam.eye - cam.target).norm() < 1e-9) c.fail("target_m", "equals eye_m");
+    // the renderer needs an up that gives the view a roll
+    if (cam.up.norm() < 1e-3) c.fail("up", "must not be zero");
+    if ((cam.target - cam.eye).normalized().cross(cam.up.normalized()).norm() < 1e-6) {
+      c.fail("up", "is parallel to the view direction (eye_m to target_m)");
+    }
+    c.finish();
+    s.cameras.push_back(cam);
+  }
+  if (s.cameras.empty()) s.cameras.push_back(CameraDef{});
+  for (MapReader& l : root.maps("lights")) {
+    LightDef light;
+    light.directional =
+        l.choice_or("type", "directional", {"directional", "point"}) == "directional";
+    if (l.has("direction")) light.direction = l.vec3("direction", -1.0, 1.0, "");
+    if (light.directional && light.direction.norm() < 1e-6) l.fail("direction", "must not be zero");
+    if (l.has("position_m")) light.position = l.vec3("position_m", -kLen, kLen, "m");
+    if (l.has("colour")) light.colour = l.vec3("colour", 0.0, 1.0, "");
+    light.intensity = l.number_or("intensity", 1.0, 0.0, 100.0, "");
+    l.finish();
+    s.lights.push_back(light);
+  }
+  if (s.lights.size() > 4) root.fail("lights", "at most 4 lights");
+  if (s.lights.empty()) s.lights.push_back(LightDef{});
+  if (root.has("background")) s.background = root.vec3("background", 0.0, 1.0, "");
+  // the physics thread
+  if (root.has("physics")) {
+    MapReader ph = root.child("physics");
+    s.physics.enabled = ph.boolean_or("enabled", true);
+    s.physics.step_s = ph.number_or("step_s", 1e-3, 1e-4, 0.02, "s");
+    if (ph.has("gravity_m_s2"))
+      s.physics.gravity_m_s2 = ph.vec3("gravity_m_s2", -100.0, 100.0, "m/s^2");
+    ph.finish();
+  }
+  // headless runs
+  if (root.has("run")) {
+    MapReader r = root.child("run");
+    s.run.duration_s = r.number_or("duration_s", 5.0, 0.0, 86400.0, "s");
+    if (!(s.run.duration_s > 0.0)) r.fail("duration_s", "must be more than 0 s");
+    s.run.haptic_rate_hz = r.number_or("haptic_rate_hz", 1000.0, 500.0, 4000.0, "Hz");
+    s.run.frame_rate_hz = r.number_or("frame_rate_hz", 30.0, 1.0, 240.0, "Hz");
+    if (r.has("hand")) {
+      MapReader h = r.child("hand");
+      s.run.hand_stiffness_n_per_m = h.number_or("stiffness_n_per_m", 300.0, 0.0, 1e5, "N/m");
+      s.run.hand_damping_n_s_per_m = h.number_or("damping_n_s_per_m", 8.0, 0.0, 1e3, "N s/m");
+      double last_t = -1.0;
+      for (MapReader& w : h.maps("trajectory")) {
+        HandWaypoint p;
+        p.t_s = w.number("t_s", 0.0, 86400.0, "s");
+        if (p.t_s <= last_t) w.fail("t_s", "waypoint times must increase");
+        last_t = p.t_s;
+        p.position_m = w.vec3("position_m", -kLen, kLen, "m");
+        p.at = where(w, "position_m");
+        p.gripper_force_n = w.number_or("gripper_force_n", 0.0, -20.0, 20.0, "N");
+        w.finish();
+        s.run.hand.push_back(p);
+      }
+      h.finish();
+    }
+    r.finish();
+  }
+  root.finish();
+  return s;
+}
+
+SceneDef parse_scene_file(const std::string& path) {
+  return parse_scene_text(read_text_file(path), path);
+}
+
+}  // namespace hapto::engine

@@ -1,0 +1,31 @@
+#pragma once
+// plot_map.hpp: a heat map of cells (a K-B stability map) with line plots drawn over it.
+//
+// The frame, ticks, legend and overlay lines are those of render_line_plot (plot.hpp); the
+// cells fill the background of the plot area under them. Values map to a diverging
+// colour scale: blue below zero (stable: the oscillation decays), white at zero, red above.
+#include <string>
+#include <vector>
+
+#include "hapto/lab/plot.hpp"
+
+namespace hapto::plot {
+
+struct MapDef {
+  std::string title, x_label, y_label;
+  int width = 900, height = 600;
+  std::vector<double> x, y;     // cell centres, ascending and evenly spaced (>= 2 each)
+  std::vector<double> value;    // value[iy * x.size() + ix]; NaN: left blank; +-inf saturate
+  double value_limit = 0.0;     // colours saturate at +-limit; 0: the largest finite |value|
+  std::vector<Series> overlay;  // lines over the cells (labelled ones get a legend row)
+};
+
+// blue (-limit) .. white (0) .. red (+limit), with a square-root ramp so small values show
+Rgb diverging_colour(double v, double limit);
+
+// throws std::invalid_argument on bad input (sizes, fewer than two cells along an axis,
+// uneven spacing), and whatever render_line_plot throws
+Image render_map(const MapDef& def);
+void write_map_png(const std::string& path, const MapDef& def);
+
+}  // namespace hapto::plot
