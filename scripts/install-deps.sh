@@ -9,6 +9,8 @@ packages=(
   build-essential cmake pkg-config git
   # libraries
   libeigen3-dev libyaml-cpp-dev libpng-dev
+  # reports: plots (cairo: PNG, SVG, PDF), JSON, command-line flags
+  libcairo2-dev nlohmann-json3-dev libcli11-dev
   # haptic core and meshes (engine/)
   libembree-dev libassimp-dev libfcl-dev libccd-dev libbullet-dev libmeshoptimizer-dev
   # rendering (render/)
