@@ -23,6 +23,7 @@ hapto_test(device_tests hapto::device
   device/gravity_test.cpp
   device/identification_test.cpp
   device/capability_test.cpp
+  device/device_spec_test.cpp
   device/model_io_test.cpp
   device/sim_plant_test.cpp)
 
@@ -36,6 +37,7 @@ hapto_test(passivity_tests hapto::lab lab/passivity_test.cpp)
 
 hapto_test(cli_tests hapto_cli
   cli/cli_test.cpp
+  cli/command_names_test.cpp
   cli/device_faults_test.cpp
   cli/flags_test.cpp
   cli/input_files_test.cpp

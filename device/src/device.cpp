@@ -7,15 +7,11 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 
+#include "hapto/device/device_spec.hpp"
 #include "hapto/device/model/capability.hpp"
 #include "hapto/device/model/gravity.hpp"
 #include "hapto/device/model/kinematics.hpp"
-#include "hapto/device/model/model_io.hpp"
-#ifdef HAPTO_HAS_SERIAL
-#include "hapto/device/serial/serial_device.hpp"
-#endif
-#include "hapto/core/yaml_reader.hpp"
-#include "hapto/device/sim/sim_device.hpp"
+#include "hapto/device/sim/sim_plant.hpp"
 
 namespace hapto::device {
 
@@ -73,26 +69,7 @@ DeviceCapabilities capabilities_of(const DeviceModel& model, const std::string& 
 }
 
 std::unique_ptr<Device> open_device(const std::string& name) {
-  // "kind" or "kind:argument"
-  const std::size_t colon = name.find(':');
-  const std::string kind = name.substr(0, colon);
-  const std::string arg = colon == std::string::npos ? "" : name.substr(colon + 1);
-  std::unique_ptr<Device> dev;
-  if (kind == "sim") {
-    DeviceModel model = arg.empty() ? default_device_model() : load_device_model(arg);
-    dev = std::make_unique<SimDevice>(std::move(model));
-  } else if (kind == "serial") {
-    if (arg.empty())
-      throw InputError(name, 0, 0, "device", "serial needs a path: serial:/dev/ttyACM0");
-#ifdef HAPTO_HAS_SERIAL
-    dev = make_serial_device(arg, default_device_model());
-#else
-    throw std::runtime_error("this build has no serial link");
-#endif
-  } else {
-    throw InputError(name, 0, 0, "device",
-                     "unknown device '" + name + "' (expected sim, sim:MODEL.yaml or serial:PATH)");
-  }
+  std::unique_ptr<Device> dev = make_device(parse_device_spec(name, name));
   dev->open();
   return dev;
 }

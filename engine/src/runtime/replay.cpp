@@ -6,6 +6,7 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "hapto/device/device_spec.hpp"
 #include "hapto/device/model/model_io.hpp"
 
 namespace hapto::engine {
@@ -37,8 +38,7 @@ bool ReplayDevice::advance(double) noexcept { return true; }
 bool ReplayDevice::send(const device::JointCommand&) noexcept { return true; }
 
 device::DeviceModel replay_device_model(const RecordingHeader& h) {
-  if (h.device.rfind("sim:", 0) == 0) return device::load_device_model(h.device.substr(4));
-  return device::default_device_model();
+  return device::device_model_of(device::parse_device_spec(h.device, "recording", 0, 0, "device"));
 }
 
 ReplayResult replay(const SceneModel& scene, const Recording& rec, EngineDef def) {

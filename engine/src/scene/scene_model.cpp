@@ -6,6 +6,7 @@
 #include <random>
 
 #include "hapto/core/yaml_reader.hpp"
+#include "hapto/device/device_spec.hpp"
 #include "hapto/device/model/kinematics.hpp"
 #include "hapto/device/model/model_io.hpp"
 #include "hapto/engine/geometry/mass_properties.hpp"
@@ -112,9 +113,9 @@ void warn_bodies(SceneModel& model) {
 }  // namespace
 
 std::optional<device::DeviceModel> simulated_device_model(const std::string& device) {
-  if (device == "sim") return device::default_device_model();
-  if (device.rfind("sim:", 0) == 0) return device::load_device_model(device.substr(4));
-  return std::nullopt;
+  const device::DeviceSpec spec = device::parse_device_spec(device);
+  if (!spec.simulated()) return std::nullopt;
+  return device::device_model_of(spec);
 }
 
 std::string dynamic_mesh_shape(const BodyDef& body) {
@@ -236,6 +237,7 @@ TriangleMesh load_object_mesh(SceneModel& model, const ObjectDef& obj, SceneObje
 SceneModel compile_scene(const SceneDef& def) {
   SceneModel model;
   model.def = def;
+  model.warnings = def.warnings;  // the parser's (the old spelling `colour`)
   check_simulated_device(model);
   std::size_t triangles = scene_generated_triangles(def);  // then each file's, as it is imported
   HapticWorldDef wd;
