@@ -5,7 +5,7 @@ objects:
   - name: liver
     generated: { shape: organ, radius_m: 0.05, subdivisions: 7, squash: [1.0, 0.75, 0.5], bumps: 0.12, seed: 11 }
     haptic: { stiffness_n_per_m: 250, damping_n_s_per_m: 0.8, static_friction: 0.5, dynamic_friction: 0.35, force_shading: true }
-    display: { colour: [0.55, 0.2, 0.18], decimate_to: 20000 }
+    display: { color: [0.55, 0.2, 0.18], decimate_to: 20000 }
   - name: table
     primitive: plane
     pose: { position_m: [0.0, 0.0, -0.026] }

@@ -4,7 +4,9 @@
 // counts, materials, walls, the 0.5 mm peg clearance, the device map, the hand); bad
 // files are refused with FILE:LINE:COLUMN, the field and a reason, unknown keys with the
 // nearest valid key; assets outside the scene's folder, missing assets and empty meshes
-// are refused with the path; nothing half-loaded comes back.
+// are refused with the path; nothing half-loaded comes back; `color` is the colour key,
+// the old spelling `colour` loads the same colour with a warning at its line, both in one
+// map is refused.
 #include <unistd.h>
 
 #include <filesystem>
@@ -153,6 +155,80 @@ TEST(SceneErrors, AssetsAreCheckedWithTheirPath) {
 //   objects[0]: a missing mesh file; objects[1], objects[2]: organs at subdivisions 9
 // Expected: the generated meshes' triangles (20·4^9 each) are summed from their
 // definitions before any asset is loaded: the budget is what is refused, at objects[2].
+// the warnings naming a field
+std::vector<std::string> warnings_on(const std::vector<std::string>& warnings,
+                                     const std::string& field) {
+  std::vector<std::string> found;
+  for (const std::string& w : warnings)
+    if (w.find(": " + field + ": ") != std::string::npos) found.push_back(w);
+  return found;
+}
+
+TEST(SceneColor, TheOldSpellingColourGivesTheSameColorAndAWarningAtItsLine) {
+  // the fuzz seed is scenes/default.yaml written with `colour` (two header lines more)
+  const std::string old_file =
+      std::string(HAPTO_SOURCE_DIR) + "/fuzz/corpus/fuzz_scene/default_old_spelling_colour.yaml";
+  const SceneModel now = load_scene(scene_path("default"));
+  const SceneModel old = load_scene(old_file);
+  ASSERT_EQ(old.def.objects.size(), now.def.objects.size());
+  for (std::size_t i = 0; i < now.def.objects.size(); ++i) {
+    const ObjectDef& o = now.def.objects[i];
+    EXPECT_EQ(old.def.objects[i].display.color, o.display.color) << o.name;
+    // the file sets every colour: none is the default grey
+    EXPECT_NE(o.display.color, DisplayDef{}.color) << o.name;
+    const std::string field = "objects[" + std::to_string(i) + "].display.colour";
+    EXPECT_TRUE(warnings_on(now.warnings, field).empty()) << field;
+    const std::vector<std::string> w = warnings_on(old.warnings, field);
+    ASSERT_EQ(w.size(), 1u) << field;
+    // FILE:LINE:COLUMN, LINE the one that says colour
+    std::ifstream in(old_file);
+    std::string line;
+    int n = 0, colour_line = 0;
+    for (int object = -1; std::getline(in, line);) {
+      ++n;
+      if (line.find("  - name: ") == 0) ++object;
+      if (object == static_cast<int>(i) && line.find("colour:") != std::string::npos &&
+          line.find('#') == std::string::npos) {
+        colour_line = n;
+        break;
+      }
+    }
+    ASSERT_GT(colour_line, 0) << field;
+    EXPECT_EQ(w[0].rfind(old_file + ":" + std::to_string(colour_line) + ":", 0), 0u) << w[0];
+    EXPECT_NE(w[0].find("write color"), std::string::npos) << w[0];
+  }
+  EXPECT_EQ(old.warnings.size(), now.warnings.size() + now.def.objects.size());
+}
+
+TEST(SceneColor, ALightTakesColorOrTheOldColourAndRefusesBoth) {
+  const std::string light = "lights:\n  - type: point\n    position_m: [0, 0, 1]\n";
+  const SceneDef now = parse_scene_text(light + "    color: [0.2, 0.4, 0.6]\n", "l.yaml");
+  const SceneDef old = parse_scene_text(light + "    colour: [0.2, 0.4, 0.6]\n", "l.yaml");
+  ASSERT_EQ(now.lights.size(), 1u);
+  ASSERT_EQ(old.lights.size(), 1u);
+  EXPECT_EQ(now.lights[0].color, Eigen::Vector3d(0.2, 0.4, 0.6));
+  EXPECT_EQ(old.lights[0].color, now.lights[0].color);
+  EXPECT_TRUE(now.warnings.empty());
+  ASSERT_EQ(old.warnings.size(), 1u);
+  EXPECT_EQ(old.warnings[0].rfind("l.yaml:4:", 0), 0u) << old.warnings[0];
+  EXPECT_NE(old.warnings[0].find("lights[0].colour"), std::string::npos) << old.warnings[0];
+}
+
+TEST(SceneColor, AMapGivingBothSpellingsIsAnErrorAtItsLine) {
+  InputError e = error_of(
+      "objects:\n  - name: a\n    primitive: box\n"
+      "    display:\n      color: [1, 0, 0]\n      colour: [0, 1, 0]\n");
+  EXPECT_EQ(e.line(), 6);
+  EXPECT_EQ(e.field(), "objects[0].display.colour");
+  EXPECT_NE(std::string(e.what()).find("both color and colour"), std::string::npos) << e.what();
+  e = error_of("lights:\n  - {colour: [1, 1, 1], color: [1, 1, 1]}\n");
+  EXPECT_EQ(e.line(), 2);
+  EXPECT_EQ(e.field(), "lights[0].colour");
+  // the new spelling is range-checked as the old one was
+  e = error_of("objects:\n  - name: a\n    primitive: box\n    display: {color: [2, 0, 0]}\n");
+  EXPECT_EQ(e.field(), "objects[0].display.color[0]");
+}
+
 TEST(SceneBudget, GeneratedMeshesAreCountedBeforeAnythingIsLoaded) {
   const InputError e = error_of(
       "objects:\n  - name: gone\n    mesh: nowhere.obj\n"

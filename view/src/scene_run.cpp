@@ -105,7 +105,7 @@ render::RenderModelDef render_model_for(const engine::SceneModel& scene,
       // a moving primitive is an object (its pose changes per frame), not a fixture
       render::MeshDef mesh;
       mesh.name = o.name;
-      mesh.color = colour(o.display.colour);
+      mesh.color = colour(o.display.color);
       const engine::PrimitiveDef& p = o.primitive;
       mesh.geometry = p.kind == engine::ShapeKind::sphere ? render::make_uv_sphere(p.radius)
                       : p.kind == engine::ShapeKind::box
@@ -118,7 +118,7 @@ render::RenderModelDef render_model_for(const engine::SceneModel& scene,
       // static primitives are fixtures; a plane is drawn as a 0.5 m square
       render::PrimitiveDef p;
       p.pose = o.X_WO;
-      p.color = colour(o.display.colour);
+      p.color = colour(o.display.color);
       p.radius = o.primitive.radius;
       p.half_length = o.primitive.half_length;
       p.half_extents = o.primitive.half_extent;
@@ -143,7 +143,7 @@ render::RenderModelDef render_model_for(const engine::SceneModel& scene,
     // meshes: the haptic mesh when it is in the world, else loaded again
     render::MeshDef mesh;
     mesh.name = o.name;
-    mesh.color = colour(o.display.colour);
+    mesh.color = colour(o.display.color);
     const int w = scene.objects[i].world_index;
     if (o.source == engine::ObjectDef::Source::generated && o.display.decimate_to > 0) {
       // a generated mesh is regenerated coarser for display: the same shape, fewer triangles
@@ -200,7 +200,7 @@ render::RenderModelDef render_model_for(const engine::SceneModel& scene,
     rl.kind = l.directional ? render::LightKind::directional : render::LightKind::point;
     rl.direction = l.direction;
     rl.position = l.position;
-    rl.color = colour(l.colour);
+    rl.color = colour(l.color);
     rl.intensity = l.intensity;
     def.lights.push_back(rl);
   }

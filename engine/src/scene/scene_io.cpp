@@ -41,6 +41,26 @@ void check_device_name(const MapReader& d, const std::string& name) {
   }
 }
 
+// `color` (linear RGB in [0, 1]) of a display or a light map into color. The old spelling
+// `colour` still loads, the same value, with a warning naming its file, line and field; a
+// map that gives both is refused.
+void read_color(MapReader& m, Eigen::Vector3d& color, std::vector<std::string>& warnings) {
+  const bool has_color = m.has("color");
+  const bool has_colour = m.has("colour");
+  if (has_color && has_colour) {
+    m.fail("colour", "gives both color and colour (the old spelling): keep only color");
+  }
+  if (has_color) color = m.vec3("color", 0.0, 1.0, "");
+  if (has_colour) {
+    const SourceLocation at = where(m, "colour");
+    warnings.emplace_back(InputError(at.file, at.line, at.column, at.field,
+                                     "'colour' is the old spelling of 'color' (it still loads, "
+                                     "the same value): write color")
+                              .what());
+    color = m.vec3("colour", 0.0, 1.0, "");
+  }
+}
+
 Eigen::Isometry3d read_pose(MapReader& o) {
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
   if (!o.has("pose")) return X;
@@ -69,7 +89,7 @@ Material read_material(MapReader m, bool& enabled) {
   return mat;
 }
 
-void read_object(MapReader o, ObjectDef& obj) {
+void read_object(MapReader o, ObjectDef& obj, std::vector<std::string>& warnings) {
   obj.name = o.text("name");
   // exactly one source: a mesh file, a generated mesh, or a primitive
   const int sources = int(o.has("mesh")) + int(o.has("generated")) + int(o.has("primitive"));
@@ -108,7 +128,7 @@ void read_object(MapReader o, ObjectDef& obj) {
   if (o.has("haptic")) obj.material = read_material(o.child("haptic"), obj.haptic);
   if (o.has("display")) {
     MapReader d = o.child("display");
-    if (d.has("colour")) obj.display.colour = d.vec3("colour", 0.0, 1.0, "");
+    read_color(d, obj.display.color, warnings);
     obj.display.mesh = d.text_or("mesh", "");
     obj.display.texture = d.text_or("texture", "");
     obj.display.mesh_at = where(d, "mesh");
@@ -155,7 +175,7 @@ SceneDef parse_scene_text(const std::string& text, const std::string& file_name)
   // objects
   for (MapReader& o : root.maps("objects")) {
     ObjectDef obj;
-    read_object(std::move(o), obj);
+    read_object(std::move(o), obj, s.warnings);
     for (const ObjectDef& other : s.objects) {
       if (other.name == obj.name) root.fail("objects", "two objects are named '" + obj.name + "'");
     }
@@ -222,7 +242,7 @@ SceneDef parse_scene_text(const std::string& text, const std::string& file_name)
     if (l.has("direction")) light.direction = l.vec3("direction", -1.0, 1.0, "");
     if (light.directional && light.direction.norm() < 1e-6) l.fail("direction", "must not be zero");
     if (l.has("position_m")) light.position = l.vec3("position_m", -kLen, kLen, "m");
-    if (l.has("colour")) light.colour = l.vec3("colour", 0.0, 1.0, "");
+    read_color(l, light.color, s.warnings);
     light.intensity = l.number_or("intensity", 1.0, 0.0, 100.0, "");
     l.finish();
     s.lights.push_back(light);

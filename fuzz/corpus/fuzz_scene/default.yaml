@@ -8,20 +8,20 @@ objects:
     generated: { shape: organ, radius_m: 0.04, subdivisions: 5, squash: [1.0, 0.8, 0.55], bumps: 0.1, seed: 3 }
     pose: { position_m: [0.0, 0.0, 0.0] }
     haptic: { stiffness_n_per_m: 300, damping_n_s_per_m: 1.0, static_friction: 0.4, dynamic_friction: 0.3, force_shading: true }
-    display: { colour: [0.78, 0.36, 0.33] }
+    display: { color: [0.78, 0.36, 0.33] }
   - name: tray
     primitive: box
     half_extent_m: [0.09, 0.07, 0.004]
     pose: { position_m: [0.0, 0.0, -0.026] }
     haptic: { stiffness_n_per_m: 1500, damping_n_s_per_m: 2.0, static_friction: 0.2 }
-    display: { colour: [0.7, 0.72, 0.75] }
+    display: { color: [0.7, 0.72, 0.75] }
   - name: instrument
     primitive: capsule
     radius_m: 0.004
     half_length_m: 0.03
     pose: { position_m: [0.0, 0.05, -0.018], rotation_deg: [0, 90, 0] }
     haptic: { stiffness_n_per_m: 1200, static_friction: 0.3 }
-    display: { colour: [0.85, 0.85, 0.9] }
+    display: { color: [0.85, 0.85, 0.9] }
     body: { dynamic: true, mass_kg: 0.05, shape: primitive }
 walls:
   - { point_m: [0.0, -0.07, 0.0], normal: [0, 1, 0], stiffness_n_per_m: 800, damping_n_s_per_m: 1.0 }

@@ -25,11 +25,11 @@ struct SourceLocation {
 };
 
 struct DisplayDef {
-  Eigen::Vector3d colour{0.8, 0.8, 0.8};  // linear RGB in [0, 1]
-  std::string mesh;                       // a lighter display mesh (optional)
-  int decimate_to = 0;                    // triangles for the display copy (0: as is)
-  std::string texture;                    // a PNG over the mesh's UVs (default: the asset's)
-  SourceLocation mesh_at, texture_at;     // where `mesh` and `texture` were written
+  Eigen::Vector3d color{0.8, 0.8, 0.8};  // linear RGB in [0, 1]
+  std::string mesh;                      // a lighter display mesh (optional)
+  int decimate_to = 0;                   // triangles for the display copy (0: as is)
+  std::string texture;                   // a PNG over the mesh's UVs (default: the asset's)
+  SourceLocation mesh_at, texture_at;    // where `mesh` and `texture` were written
 };
 
 struct BodyDef {
@@ -90,7 +90,7 @@ struct LightDef {
   bool directional = true;
   Eigen::Vector3d direction{-0.4, 0.3, -1.0};  // directional
   Eigen::Vector3d position{0.0, 0.0, 0.5};     // point
-  Eigen::Vector3d colour{1.0, 1.0, 1.0};
+  Eigen::Vector3d color{1.0, 1.0, 1.0};
   double intensity = 1.0;
 };
 
@@ -133,6 +133,10 @@ struct SceneDef {
   Eigen::Vector3d background{0.12, 0.13, 0.15};
   PhysicsSceneDef physics;
   RunDef run;
+  // what the file says that loads but should be written otherwise (the old spelling
+  // `colour`), located like an error: FILE:LINE:COLUMN: field: what. compile_scene starts
+  // SceneModel::warnings with these.
+  std::vector<std::string> warnings;
 };
 
 // throws hapto::InputError (FILE:LINE:COLUMN: field: what)
