@@ -182,7 +182,7 @@ void HapticWorld::cast_primitive_object(std::size_t i, const Eigen::Vector3d& a,
   best.shaded_normal = h.normal;
 }
 
-WorldHit HapticWorld::cast(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const noexcept {
+WorldHit HapticWorld::cast(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W) const noexcept {
   WorldHit best;
   best.t = 2.0;
   // the objects the segment's box can reach (all, without a broadphase), in index order:
@@ -191,52 +191,52 @@ WorldHit HapticWorld::cast(const Eigen::Vector3d& a, const Eigen::Vector3d& b) c
   auto test = [&](std::size_t i) {
     if (!enabled_[i]) return;
     if (i < n_mesh) {
-      cast_mesh(i, a, b, best);
+      cast_mesh(i, a_W, b_W, best);
     } else {
-      cast_primitive_object(i - n_mesh, a, b, best);
+      cast_primitive_object(i - n_mesh, a_W, b_W, best);
     }
   };
   int cand[128];
   int n = 0;
   const Eigen::Vector3d pad = Eigen::Vector3d::Constant(1e-9 + 1e-6 * scale_);
-  if (candidates(a.cwiseMin(b) - pad, a.cwiseMax(b) + pad, cand, n)) {
+  if (candidates(a_W.cwiseMin(b_W) - pad, a_W.cwiseMax(b_W) + pad, cand, n)) {
     for (int k = 0; k < n; ++k) test(static_cast<std::size_t>(cand[k]));
   } else {
     for (std::size_t i = 0; i < enabled_.size(); ++i) test(i);
   }
   if (best.hit) {
-    best.point = a + best.t * (b - a);
+    best.point = a_W + best.t * (b_W - a_W);
     best.shaded_normal = shaded_normal(best.object, best.triangle, best.point, best.normal);
   }
   return best;
 }
 
-WorldHit HapticWorld::cast_object(int object, const Eigen::Vector3d& a,
-                                  const Eigen::Vector3d& b) const noexcept {
+WorldHit HapticWorld::cast_object(int object, const Eigen::Vector3d& a_W,
+                                  const Eigen::Vector3d& b_W) const noexcept {
   WorldHit best;
   best.t = 2.0;
   if (object < 0 || object >= object_count()) return best;
   const auto i = static_cast<std::size_t>(object);
   const std::size_t n_mesh = def_.meshes.size();
   if (i < n_mesh) {
-    cast_mesh(i, a, b, best);
+    cast_mesh(i, a_W, b_W, best);
   } else {
-    cast_primitive_object(i - n_mesh, a, b, best);
+    cast_primitive_object(i - n_mesh, a_W, b_W, best);
   }
   if (best.hit) {
-    best.point = a + best.t * (b - a);
+    best.point = a_W + best.t * (b_W - a_W);
     best.shaded_normal = shaded_normal(best.object, best.triangle, best.point, best.normal);
   }
   return best;
 }
 
-void HapticWorld::closest_in(std::size_t object, const Eigen::Vector3d& p,
+void HapticWorld::closest_in(std::size_t object, const Eigen::Vector3d& p_W,
                              WorldClosest& best) const noexcept {
   const std::size_t n_mesh = def_.meshes.size();
   if (object < n_mesh) {
     // meshes: Embree's point query in the mesh frame
     const MeshObjectDef& m = def_.meshes[object];
-    const Eigen::Vector3d p_M = X_MW_[object] * p;
+    const Eigen::Vector3d p_M = X_MW_[object] * p_W;
     const ClosestPoint c = m.bvh->closest(p_M, best.distance);
     if (!c.found || c.distance >= best.distance) return;
     // one-sided meshes: a face seen from behind is not there (the sphere proxy leaves a
@@ -249,14 +249,14 @@ void HapticWorld::closest_in(std::size_t object, const Eigen::Vector3d& p,
     best.found = true;
     best.distance = c.distance;
     best.point = m.X_WM * c.point;
-    best.normal = c.distance > 0.0 ? Eigen::Vector3d((p - best.point) / c.distance)
+    best.normal = c.distance > 0.0 ? Eigen::Vector3d((p_W - best.point) / c.distance)
                                    : m.X_WM.linear() * m.bvh->mesh().face_normal(c.triangle);
     best.object = static_cast<int>(object);
     best.triangle = c.triangle;
     return;
   }
   // primitives: their distance functions
-  const SurfacePoint c = closest_on_primitive(def_.primitives[object - n_mesh], p);
+  const SurfacePoint c = closest_on_primitive(def_.primitives[object - n_mesh], p_W);
   const double d = std::max(0.0, c.signed_distance);
   if (d >= best.distance) return;
   best.found = true;
@@ -266,30 +266,31 @@ void HapticWorld::closest_in(std::size_t object, const Eigen::Vector3d& p,
   best.object = static_cast<int>(object);
 }
 
-WorldClosest HapticWorld::closest(const Eigen::Vector3d& p, double radius) const noexcept {
+WorldClosest HapticWorld::closest(const Eigen::Vector3d& p_W, double radius) const noexcept {
   WorldClosest best;
   best.distance = radius;
   int cand[128];
   int n = 0;
   const Eigen::Vector3d r = Eigen::Vector3d::Constant(radius + 1e-9 + 1e-6 * scale_);
-  if (candidates(p - r, p + r, cand, n)) {
+  if (candidates(p_W - r, p_W + r, cand, n)) {
     for (int k = 0; k < n; ++k) {
       const auto i = static_cast<std::size_t>(cand[k]);
-      if (enabled_[i]) closest_in(i, p, best);
+      if (enabled_[i]) closest_in(i, p_W, best);
     }
   } else {
     for (std::size_t i = 0; i < enabled_.size(); ++i) {
-      if (enabled_[i]) closest_in(i, p, best);
+      if (enabled_[i]) closest_in(i, p_W, best);
     }
   }
   return best;
 }
 
-WorldClosest HapticWorld::closest_object(int object, const Eigen::Vector3d& p,
+WorldClosest HapticWorld::closest_object(int object, const Eigen::Vector3d& p_W,
                                          double radius) const noexcept {
   WorldClosest best;
   best.distance = radius;
-  if (object >= 0 && object < object_count()) closest_in(static_cast<std::size_t>(object), p, best);
+  if (object >= 0 && object < object_count())
+    closest_in(static_cast<std::size_t>(object), p_W, best);
   return best;
 }
 

@@ -71,21 +71,21 @@ ConstraintPlane sphere_plane(const WorldClosest& c, double r, double tol) {
   return plane;
 }
 
-// sweep a sphere's centre from p towards target: false when nothing is met (stop =
-// target, or as far as max_samples allow); true with the last free position and the
+// sweep a sphere's centre from p_WP towards p_WT: false when nothing is met (stop =
+// p_WT, or as far as max_samples allow); true with the last free position and the
 // contact there
 bool sweep_sphere(const HapticWorld& world, const ProxyDef& def, double tol,
-                  const Eigen::Vector3d& p, const Eigen::Vector3d& target, Eigen::Vector3d& stop,
+                  const Eigen::Vector3d& p_WP, const Eigen::Vector3d& p_WT, Eigen::Vector3d& stop,
                   WorldClosest& contact) {
   const double r = def.radius;
-  const Eigen::Vector3d d = target - p;
+  const Eigen::Vector3d d = p_WT - p_WP;
   const double len = d.norm();
   const double step = 0.5 * r;
   const int n = std::min(def.max_samples, std::max(1, static_cast<int>(std::ceil(len / step))));
   const double reach = std::min(len, n * step);
-  Eigen::Vector3d free = p;
+  Eigen::Vector3d free = p_WP;
   for (int k = 1; k <= n; ++k) {
-    const Eigen::Vector3d q = p + d * (std::min(reach, k * step) / len);
+    const Eigen::Vector3d q = p_WP + d * (std::min(reach, k * step) / len);
     const WorldClosest c = world.closest(q, r);
     // a one-sided face the sphere is leaving (moving along its front normal) does not
     // hold it: that is the sphere coming out through it from behind
@@ -134,27 +134,27 @@ bool sweep_sphere(const HapticWorld& world, const ProxyDef& def, double tol,
   return false;
 }
 
-void sphere_step(const HapticWorld& world, const ProxyDef& def, const Eigen::Vector3d& x_d,
+void sphere_step(const HapticWorld& world, const ProxyDef& def, const Eigen::Vector3d& p_WD,
                  ProxyState& s, double tol) {
-  Eigen::Vector3d p = s.position;
+  Eigen::Vector3d p_WP = s.position;
   // surfaces the sphere already touches constrain it from the start; "touches" reaches 2 %
   // of the radius out, since a sphere that slid along a tangent plane of a convex surface
   // last tick is a little off it now (by slide^2 / 2R), and finding that surface again by
   // a sweep and a regula falsi costs ten closest-point queries instead of one
   const WorldClosest touching =
-      world.closest(p, def.radius + std::max(2.0 * tol, 0.02 * def.radius));
+      world.closest(p_WP, def.radius + std::max(2.0 * tol, 0.02 * def.radius));
   const bool leaving = touching.found && !world.material(touching.object).two_sided &&
-                       touching.normal.dot(x_d - p) > 0.0;
+                       touching.normal.dot(p_WD - p_WP) > 0.0;
   if (touching.found && !leaving)
     s.planes[static_cast<std::size_t>(s.plane_count++)] = sphere_plane(touching, def.radius, tol);
   for (int it = 0; it < def.max_iterations; ++it) {
     ++s.iterations;
-    const Eigen::Vector3d target = project_onto_constraints(x_d, s.planes.data(), s.plane_count);
-    if ((target - p).norm() <= 0.1 * tol) break;
+    const Eigen::Vector3d p_WT = project_onto_constraints(p_WD, s.planes.data(), s.plane_count);
+    if ((p_WT - p_WP).norm() <= 0.1 * tol) break;
     WorldClosest c;
     Eigen::Vector3d stop;
-    const bool hit = sweep_sphere(world, def, tol, p, target, stop, c);
-    p = stop;
+    const bool hit = sweep_sphere(world, def, tol, p_WP, p_WT, stop, c);
+    p_WP = stop;
     if (!hit) break;
     if (s.plane_count == 3) {
       s.planes[0] = s.planes[1];
@@ -163,7 +163,7 @@ void sphere_step(const HapticWorld& world, const ProxyDef& def, const Eigen::Vec
     }
     s.planes[static_cast<std::size_t>(s.plane_count++)] = sphere_plane(c, def.radius, tol);
   }
-  s.position = p;
+  s.position = p_WP;
 }
 
 }  // namespace
@@ -188,11 +188,11 @@ Eigen::Vector3d project_onto_constraints(const Eigen::Vector3d& goal, const Cons
   return best_d < std::numeric_limits<double>::infinity() ? best : planes[0].point;
 }
 
-void proxy_step(const HapticWorld& world, const ProxyDef& def, const Eigen::Vector3d& x_d,
+void proxy_step(const HapticWorld& world, const ProxyDef& def, const Eigen::Vector3d& p_WD,
                 ProxyState& s) noexcept {
   const double tol = def.tolerance_rel * world.scale();
-  if (!x_d.allFinite()) return;  // keep the proxy where it is
-  const Eigen::Vector3d start = s.position;
+  if (!p_WD.allFinite()) return;  // keep the proxy where it is
+  const Eigen::Vector3d p_WP_start = s.position;
   // the point proxy starts from last tick's planes on static, enabled objects: resting on a
   // face, it then needs one cast along it instead of two (finding the face again first);
   // planes of moving bodies are found afresh (their surfaces moved), and the sphere proxy
@@ -207,30 +207,30 @@ void proxy_step(const HapticWorld& world, const ProxyDef& def, const Eigen::Vect
   }
   s.plane_count = carried;
   s.iterations = 0;
-  Eigen::Vector3d p = s.position;
+  Eigen::Vector3d p_WP = s.position;
 
   if (def.radius > 0.0) {
     // the sphere proxy: closest-point sweeps of its centre
-    sphere_step(world, def, x_d, s, tol);
-    p = s.position;
+    sphere_step(world, def, p_WD, s, tol);
+    p_WP = s.position;
   }
   // the point proxy: sweep towards the constrained target until nothing is in the way
   for (int it = 0; it < def.max_iterations && def.radius <= 0.0; ++it) {
     ++s.iterations;
-    const Eigen::Vector3d target = project_onto_constraints(x_d, s.planes.data(), s.plane_count);
-    if ((target - p).norm() <= 0.1 * tol) break;
-    const WorldHit h = world.cast(p, target);
+    const Eigen::Vector3d p_WT = project_onto_constraints(p_WD, s.planes.data(), s.plane_count);
+    if ((p_WT - p_WP).norm() <= 0.1 * tol) break;
+    const WorldHit h = world.cast(p_WP, p_WT);
     if (!h.hit) {
-      p = target;
+      p_WP = p_WT;
       // slid along a plane past a convex edge: the surface beyond may lie below; seat the
       // proxy on it and go on from there with that surface alone
       if (s.plane_count == 0) break;
       const ConstraintPlane& last = s.planes[static_cast<std::size_t>(s.plane_count - 1)];
-      if (world.over_triangle(last.object, last.triangle, p)) break;  // still on its face
-      const WorldHit down = world.cast(p, x_d);
+      if (world.over_triangle(last.object, last.triangle, p_WP)) break;  // still on its face
+      const WorldHit down = world.cast(p_WP, p_WD);
       if (!down.hit) {
         // nothing below: it slid off the surface's end, and the hand is free
-        p = x_d;
+        p_WP = p_WD;
         s.plane_count = 0;
         break;
       }
@@ -238,12 +238,12 @@ void proxy_step(const HapticWorld& world, const ProxyDef& def, const Eigen::Vect
       // (a primitive's surface curves away from every plane: it is always re-seated on)
       const bool on_mesh = last.object < static_cast<int>(world.def().meshes.size());
       if (on_mesh && down.object == last.object && down.triangle == last.triangle) break;
-      const bool close = down.t * (x_d - p).norm() <= 4.0 * tol;
+      const bool close = down.t * (p_WD - p_WP).norm() <= 4.0 * tol;
       s.plane_count = 0;
       Eigen::Vector3d n = down.normal;
-      if (n.dot(x_d - p) > 0.0) n = -n;
-      p = down.point + tol * n;
-      s.planes[0] = ConstraintPlane{n, p, down.object, down.triangle};
+      if (n.dot(p_WD - p_WP) > 0.0) n = -n;
+      p_WP = down.point + tol * n;
+      s.planes[0] = ConstraintPlane{n, p_WP, down.object, down.triangle};
       s.plane_count = 1;
       // a face beyond (nearly) in the plane, as on a dense mesh: the proxy sits on it, the
       // way there checked by the cast; it slides on along it next tick, which saves a cast
@@ -253,11 +253,11 @@ void proxy_step(const HapticWorld& world, const ProxyDef& def, const Eigen::Vect
     }
     // stop at the surface, backed off along the normal facing the proxy
     Eigen::Vector3d n = h.normal;
-    if (n.dot(target - p) > 0.0) n = -n;  // from the back: shells and plates are two-sided
-    p = h.point + tol * n;
+    if (n.dot(p_WT - p_WP) > 0.0) n = -n;  // from the back: shells and plates are two-sided
+    p_WP = h.point + tol * n;
     ConstraintPlane c;
     c.normal = n;
-    c.point = p;
+    c.point = p_WP;
     c.object = h.object;
     c.triangle = h.triangle;
     // keep at most three planes: drop the oldest
@@ -273,7 +273,7 @@ void proxy_step(const HapticWorld& world, const ProxyDef& def, const Eigen::Vect
   for (int i = 0; i < s.plane_count; ++i) {
     const ConstraintPlane& c = s.planes[static_cast<std::size_t>(i)];
     const bool pressed =
-        c.normal.dot(x_d - c.point) < 0.0 && std::abs(c.normal.dot(p - c.point)) <= 2.0 * tol;
+        c.normal.dot(p_WD - c.point) < 0.0 && std::abs(c.normal.dot(p_WP - c.point)) <= 2.0 * tol;
     if (pressed) s.planes[static_cast<std::size_t>(kept++)] = c;
   }
   s.plane_count = kept;
@@ -287,27 +287,29 @@ void proxy_step(const HapticWorld& world, const ProxyDef& def, const Eigen::Vect
   if (s.in_contact) {
     const Material& m = world.material(s.planes[0].object);
     if (m.static_friction > 0.0 || m.dynamic_friction > 0.0) {
-      const Eigen::Vector3d back = project_onto_constraints(start, s.planes.data(), s.plane_count);
-      const double d_t = (back - p).norm();
-      const double d_n = (p - x_d).norm();
+      const Eigen::Vector3d back =
+          project_onto_constraints(p_WP_start, s.planes.data(), s.plane_count);
+      const double d_t = (back - p_WP).norm();
+      const double d_n = (p_WP - p_WD).norm();
       const double mu_hold = was_sliding ? m.dynamic_friction : m.static_friction;
       if (d_t <= mu_hold * d_n) {
-        if (!world.cast(p, back).hit) {
-          p = back;
+        if (!world.cast(p_WP, back).hit) {
+          p_WP = back;
           s.sticking = true;
         }
       } else if (d_t > 0.0) {
-        const Eigen::Vector3d slid = p + (back - p) * std::min(1.0, m.dynamic_friction * d_n / d_t);
-        if (!world.cast(p, slid).hit) p = slid;
+        const Eigen::Vector3d slid =
+            p_WP + (back - p_WP) * std::min(1.0, m.dynamic_friction * d_n / d_t);
+        if (!world.cast(p_WP, slid).hit) p_WP = slid;
         s.sliding = true;
       }
     }
   }
-  s.position = p;
+  s.position = p_WP;
 }
 
 ContactForce contact_force(const HapticWorld& world, const ProxyState& s,
-                           const Eigen::Vector3d& x_d, const Eigen::Vector3d& v_d) noexcept {
+                           const Eigen::Vector3d& p_WD, const Eigen::Vector3d& v_WD) noexcept {
   ContactForce out;
   if (s.in_contact && s.plane_count > 0) {
     // the stiffest material in contact; the contact normal from the active planes
@@ -328,26 +330,26 @@ ContactForce contact_force(const HapticWorld& world, const ProxyState& s,
         ns += c.normal;
     }
     n.normalize();
-    Eigen::Vector3d f = K * (s.position - x_d);
+    Eigen::Vector3d f = K * (s.position - p_WD);
     // force shading: the normal part turns to the interpolated normal
     if (shading && ns.norm() > 0.0) {
       const double fn = f.dot(n);
       f += fn * (ns.normalized() - n);
     }
     // damping along the contact normal only
-    f -= B * v_d.dot(n) * n;
+    f -= B * v_WD.dot(n) * n;
     out.force = f;
     out.normal = n;
-    out.penetration = std::max(0.0, (s.position - x_d).dot(n));
+    out.penetration = std::max(0.0, (s.position - p_WD).dot(n));
     out.object = s.planes[0].object;
   }
   // walls: F = -K d - B v_n while penetrating
   for (const WallDef& w : world.walls()) {
     const Eigen::Vector3d n = w.normal.normalized();
-    const double d = -(x_d - w.point).dot(n);  // penetration depth
+    const double d = -(p_WD - w.point).dot(n);  // penetration depth
     if (d <= 0.0) continue;
     const Eigen::Vector3d f =
-        w.material.stiffness_n_per_m * d * n - w.material.damping_n_s_per_m * v_d.dot(n) * n;
+        w.material.stiffness_n_per_m * d * n - w.material.damping_n_s_per_m * v_WD.dot(n) * n;
     out.force += f;
     out.wall_force += f;
   }

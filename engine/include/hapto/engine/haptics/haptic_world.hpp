@@ -61,12 +61,14 @@ class HapticWorld {
  public:
   explicit HapticWorld(HapticWorldDef def);
 
-  WorldHit cast(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const noexcept;
+  // the segment from a_W to b_W
+  WorldHit cast(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W) const noexcept;
   // the same against one object only (enabled or not)
-  WorldHit cast_object(int object, const Eigen::Vector3d& a,
-                       const Eigen::Vector3d& b) const noexcept;
-  WorldClosest closest(const Eigen::Vector3d& p, double radius) const noexcept;
-  WorldClosest closest_object(int object, const Eigen::Vector3d& p, double radius) const noexcept;
+  WorldHit cast_object(int object, const Eigen::Vector3d& a_W,
+                       const Eigen::Vector3d& b_W) const noexcept;
+  // the nearest surface point within radius of p_W
+  WorldClosest closest(const Eigen::Vector3d& p_W, double radius) const noexcept;
+  WorldClosest closest_object(int object, const Eigen::Vector3d& p_W, double radius) const noexcept;
   const Material& material(int object) const noexcept;
   // true when p_W lies inside the object's solid (enabled or not): a primitive's signed
   // distance below zero; for a mesh, the first face met along each of the six axis
@@ -109,7 +111,8 @@ class HapticWorld {
                  WorldHit& best) const noexcept;
   void cast_primitive_object(std::size_t i, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
                              WorldHit& best) const noexcept;
-  void closest_in(std::size_t object, const Eigen::Vector3d& p, WorldClosest& best) const noexcept;
+  void closest_in(std::size_t object, const Eigen::Vector3d& p_W,
+                  WorldClosest& best) const noexcept;
   // the objects a query over the box [lo, hi] must test, in index order; false: all of them
   bool candidates(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, int* out,
                   int& count) const noexcept;

@@ -55,14 +55,14 @@ struct ContactForce {
   Eigen::Vector3d wall_force = Eigen::Vector3d::Zero();  // the walls' part of `force` [N]
 };
 
-// move the proxy towards the device position x_d (world frame)
-void proxy_step(const HapticWorld& world, const ProxyDef& def, const Eigen::Vector3d& x_d,
+// move the proxy towards the device position p_WD (world frame)
+void proxy_step(const HapticWorld& world, const ProxyDef& def, const Eigen::Vector3d& p_WD,
                 ProxyState& state) noexcept;
 
-// F = K (x_p - x_d) - B v_n in contact (damping along the normal only), friction and
+// F = K (p_WP - p_WD) - B v_n in contact (damping along the normal only), friction and
 // force shading applied; plus every wall's -K d - B v_n
 ContactForce contact_force(const HapticWorld& world, const ProxyState& state,
-                           const Eigen::Vector3d& x_d, const Eigen::Vector3d& v_d) noexcept;
+                           const Eigen::Vector3d& p_WD, const Eigen::Vector3d& v_WD) noexcept;
 
 // the point nearest `goal` with n_i . (x - q_i) >= 0 for the given planes (exact, <= 3)
 Eigen::Vector3d project_onto_constraints(const Eigen::Vector3d& goal, const ConstraintPlane* planes,
