@@ -13,7 +13,7 @@ add_library(hapto_cli STATIC
   capture_command.cpp
   device_commands.cpp
   eval_commands.cpp
-  main_job.cpp
+  evaluate_command.cpp
   passivity_command.cpp
   replay_command.cpp
   run_command.cpp

@@ -1,4 +1,5 @@
-// eval_commands.cpp: `hapto eval gravity|static|tracking`, the experiments of section V.
+// eval_commands.cpp: `hapto experiment gravity|static|tracking` (formerly `hapto eval`), the
+// experiments of section V.
 #include "cli/eval_commands.hpp"
 
 #include <cstdio>
@@ -221,15 +222,15 @@ EvalOutcome run_experiment(const std::string& which, const std::string& device,
   return o;
 }
 
-int run_eval_command(const std::vector<std::string>& argv) {
+int run_experiment_command(const std::vector<std::string>& argv, const std::string& name) {
   const std::string usage =
-      "usage: hapto eval gravity|static|tracking [flags]   (--help on each)\n";
+      "usage: hapto " + name + " gravity|static|tracking [flags]   (--help on each)\n";
   if (argv.empty() || argv[0] == "--help" || argv[0] == "-h") {
     std::cout << usage;
     return argv.empty() ? 2 : 0;
   }
   const std::string which = argv[0];
-  Args args("eval " + which, std::vector<std::string>(argv.begin() + 1, argv.end()),
+  Args args(name + " " + which, std::vector<std::string>(argv.begin() + 1, argv.end()),
             {{"--device", "NAME", "sim (default), sim:MODEL.yaml or serial:PATH"},
              {"--out", "DIR", "write CSV, PNG plots and summary.json here"},
              {"--quick", "", "shorter phases and faster ramps (a smoke run)"},
@@ -243,6 +244,8 @@ int run_eval_command(const std::vector<std::string>& argv) {
         "  tracking  a 5 N triangular wave per axis");
     return 0;
   }
+  if (which != "gravity" && which != "static" && which != "tracking")
+    throw UsageError(name + ": unknown experiment '" + which + "' (gravity, static or tracking)");
   const std::string out =
       args.has("--out") ? prepare_out_dir(args, "", {"*.csv", "fig*.png", "summary.json"}).string()
                         : "";

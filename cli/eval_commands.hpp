@@ -1,4 +1,5 @@
-// eval_commands.hpp: `hapto eval ...`, the paper's section V experiments.
+// eval_commands.hpp: `hapto experiment gravity|static|tracking` (formerly `hapto eval`), one of
+// the paper's section V experiments.
 #pragma once
 
 #include <string>
@@ -17,6 +18,9 @@ struct EvalOutcome {
 EvalOutcome run_experiment(const std::string& which, const std::string& device,
                            const std::string& out_dir, bool quick = false);
 
-int run_eval_command(const std::vector<std::string>& argv);
+// `hapto experiment ...`; name is the command word the user typed ("experiment", or the
+// deprecated "eval"), used in its usage and messages
+int run_experiment_command(const std::vector<std::string>& argv,
+                           const std::string& name = "experiment");
 
 }  // namespace hapto::cli

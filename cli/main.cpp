@@ -14,7 +14,7 @@
 #include "cli/capture_command.hpp"
 #include "cli/device_commands.hpp"
 #include "cli/eval_commands.hpp"
-#include "cli/main_job.hpp"
+#include "cli/evaluate_command.hpp"
 #include "cli/passivity_command.hpp"
 #include "cli/run_command.hpp"
 #include "cli/scene_commands.hpp"
@@ -30,12 +30,14 @@ const char* kUsage =
     "  run [SCENE]     the main job: a scene (default: the embedded scenes/default.yaml)\n"
     "                  on the dual-rate engine, into hapto-out/run (also with no command)\n"
     "  replay FILE     play a recording back through the engine, compare bit for bit\n"
-    "  evaluate        the device report of the embedded default model and the three\n"
-    "                  section V experiments on the simulated device (--quick, --json)\n"
+    "  evaluate        the paper's whole evaluation: the device report of the embedded\n"
+    "                  default model and the three section V experiments on the simulated\n"
+    "                  device, into hapto-out/ (--quick, --json)\n"
     "  device report   workspace, kinematics checks, gravity models, capability\n"
     "  device fk       forward kinematics for joint angles\n"
     "  device ik       inverse kinematics for a position\n"
-    "  eval gravity|static|tracking   the paper's experiments on a device\n"
+    "  experiment gravity|static|tracking   one of the paper's experiments on a device\n"
+    "                  (`eval` is its old, deprecated name)\n"
     "  touch           press into a sphere-like mesh and slide: does it feel right?\n"
     "  scene check     validate a scene file and say what it would load\n"
     "  capture         headless frames of a scene (PNG, and MP4 with ffmpeg)\n"
@@ -53,9 +55,14 @@ int run_command(const std::vector<std::string>& words) {
     const std::vector<std::string> rest(words.begin() + 1, words.end());
     if (words[0] == "run") return hapto::cli::run_run_command(rest);
     if (words[0] == "replay") return hapto::cli::run_replay_command(rest);
-    if (words[0] == "evaluate") return hapto::cli::run_main_job(rest);
+    if (words[0] == "evaluate") return hapto::cli::run_evaluate_command(rest);
     if (words[0] == "device") return hapto::cli::run_device_command(rest);
-    if (words[0] == "eval") return hapto::cli::run_eval_command(rest);
+    if (words[0] == "experiment") return hapto::cli::run_experiment_command(rest);
+    if (words[0] == "eval") {
+      std::cerr << "hapto: warning: 'hapto eval' is deprecated, use 'hapto experiment' (same "
+                   "flags and outputs)\n";
+      return hapto::cli::run_experiment_command(rest, "eval");
+    }
     if (words[0] == "touch") return hapto::cli::run_touch_command(rest);
     if (words[0] == "passivity") return hapto::cli::run_passivity_command(rest);
     if (words[0] == "scene") return hapto::cli::run_scene_command(rest);

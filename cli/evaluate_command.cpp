@@ -1,5 +1,6 @@
-// main_job.cpp: the device report and the three experiments, into one output folder.
-#include "cli/main_job.hpp"
+// evaluate_command.cpp: `hapto evaluate`: the device report and the three experiments, into
+// one output folder.
+#include "cli/evaluate_command.hpp"
 
 #include <filesystem>
 #include <iostream>
@@ -13,8 +14,8 @@
 
 namespace hapto::cli {
 
-int run_main_job(const std::vector<std::string>& argv) {
-  Args args("(main job)", argv,
+int run_evaluate_command(const std::vector<std::string>& argv) {
+  Args args("evaluate", argv,
             {{"--out", "DIR", "output folder (default hapto-out)"},
              {"--quick", "", "shorter experiments (a smoke run)"},
              kForceFlag,

@@ -1,4 +1,4 @@
-// main_job.hpp: `hapto` with no subcommand.
+// evaluate_command.hpp: `hapto evaluate`, the paper's whole evaluation in one run.
 #pragma once
 
 #include <string>
@@ -8,6 +8,6 @@ namespace hapto::cli {
 
 // the device report of the embedded default model plus the section V experiments on the
 // simulated device, all into one folder (default hapto-out/)
-int run_main_job(const std::vector<std::string>& argv);
+int run_evaluate_command(const std::vector<std::string>& argv);
 
 }  // namespace hapto::cli
