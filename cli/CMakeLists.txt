@@ -7,12 +7,15 @@ add_custom_command(
           -P ${PROJECT_SOURCE_DIR}/cmake/embed_text.cmake
   DEPENDS ${PROJECT_SOURCE_DIR}/scenes/default.yaml ${PROJECT_SOURCE_DIR}/cmake/embed_text.cmake
   COMMENT "Embedding scenes/default.yaml")
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
 add_library(hapto_cli STATIC
   ${embedded_scene}
   args.cpp
   capture_command.cpp
   device_commands.cpp
   eval_commands.cpp
+  json.cpp
   evaluate_command.cpp
   passivity_command.cpp
   replay_command.cpp
@@ -24,6 +27,8 @@ add_library(hapto_cli STATIC
   report_files.cpp)
 target_include_directories(hapto_cli PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(hapto_cli PUBLIC hapto::view hapto::lab)
+# the JSON writer (cli/json.cpp) and the flag parser (cli/args.cpp): kept out of the headers
+target_link_libraries(hapto_cli PRIVATE nlohmann_json::nlohmann_json CLI11::CLI11)
 hapto_warnings(hapto_cli)
 
 add_executable(hapto main.cpp)

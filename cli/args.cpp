@@ -5,6 +5,9 @@
 #include <cmath>
 #include <cstdio>
 #include <sstream>
+#include <utility>
+
+#include <CLI/CLI.hpp>
 
 #include "hapto/core/yaml_reader.hpp"
 
@@ -61,47 +64,80 @@ std::vector<double> parse_numbers(const std::string& flag, const std::string& te
   return v;
 }
 
+namespace {
+
+// the flag a CLI11 error is about: its message starts with the option's name, with or
+// without the dashes ("--out: 1 required DIR missing", "json was given a disallowed flag
+// override"); nullptr when it names none of ours
+const FlagSpec* flag_of(const std::string& message, const std::vector<FlagSpec>& specs) {
+  const std::string word = message.substr(0, message.find_first_of(": "));
+  for (const FlagSpec& s : specs)
+    if (word == s.name || "--" + word == s.name) return &s;
+  return nullptr;
+}
+
+}  // namespace
+
 Args::Args(const std::string& command, const std::vector<std::string>& argv,
            std::vector<FlagSpec> specs, int max_positional)
     : command_(command), specs_(std::move(specs)) {
+  // CLI11 reads the words; what it leaves (an unknown flag, an argument too many) and what it
+  // refuses become hapto's own messages below
+  CLI::App app("hapto " + command_, command_);
+  app.set_help_flag();  // --help is ours: it may stand anywhere, the rest is still checked
+  app.allow_extras();
+  CLI::Option* help = app.add_flag("-h,--help")->disable_flag_override();
+  std::vector<CLI::Option*> options;
+  for (const FlagSpec& s : specs_) {
+    if (s.value.empty()) {
+      options.push_back(app.add_flag(s.name)->disable_flag_override());
+    } else {
+      // every occurrence kept, so a flag given twice is refused rather than one dropped
+      options.push_back(
+          app.add_option(s.name)->type_name(s.value)->expected(1)->multi_option_policy(
+              CLI::MultiOptionPolicy::TakeAll));
+    }
+  }
+  // the words that are no flag's value; "--" is not special (it is an unknown flag)
+  std::vector<std::string> words;
+  app.add_option("positional", words);
+  std::vector<std::string> reversed(argv.rbegin(), argv.rend());  // CLI11 pops from the back
+  try {
+    app.parse(reversed);
+  } catch (const CLI::ParseError& e) {
+    const FlagSpec* spec = flag_of(e.what(), specs_);
+    if (spec == nullptr && flag_of(e.what(), {{"--help", "", ""}}) != nullptr)
+      throw UsageError("--help: takes no value");
+    if (spec != nullptr && spec->value.empty()) throw UsageError(spec->name + ": takes no value");
+    if (spec != nullptr) throw UsageError(spec->name + ": needs a value " + spec->value);
+    throw UsageError(command_ + ": " + e.what());
+  }
+  help_ = help->count() > 0;
   std::vector<std::string> names;
   for (const FlagSpec& s : specs_) names.push_back(s.name);
-  for (std::size_t i = 0; i < argv.size(); ++i) {
-    const std::string& word = argv[i];
-    if (word == "--help" || word == "-h") {
-      help_ = true;
-      continue;
-    }
-    if (word.rfind("--", 0) != 0) {
-      if (static_cast<int>(positional_.size()) >= max_positional) {
-        throw UsageError(command_ + ": unexpected argument '" + word + "' (see --help)");
-      }
-      positional_.push_back(word);
-      continue;
-    }
-    // --flag=value or --flag value
-    std::string name = word, value;
-    const std::size_t eq = word.find('=');
-    const bool inline_value = eq != std::string::npos;
-    if (inline_value) {
-      name = word.substr(0, eq);
-      value = word.substr(eq + 1);
-    }
-    const FlagSpec* spec = nullptr;
-    for (const FlagSpec& s : specs_)
-      if (s.name == name) spec = &s;
-    if (spec == nullptr) {
-      std::string msg = command_ + ": unknown flag '" + name + "'";
-      const std::string near = nearest_word(name, names);
-      if (!near.empty()) msg += " (did you mean '" + near + "'?)";
-      throw UsageError(msg);
-    }
-    if (!spec->value.empty() && !inline_value) {
-      if (i + 1 >= argv.size()) throw UsageError(name + ": needs a value " + spec->value);
-      value = argv[++i];
-    }
-    if (spec->value.empty() && inline_value) throw UsageError(name + ": takes no value");
-    if (!values_.emplace(name, value).second) throw UsageError(name + ": given twice");
+  const auto unknown_flag = [&](const std::string& word) {
+    const std::string name = word.substr(0, word.find('='));
+    std::string msg = command_ + ": unknown flag '" + name + "'";
+    const std::string near = nearest_word(name, names);
+    if (!near.empty()) msg += " (did you mean '" + near + "'?)";
+    return UsageError(msg);
+  };
+  // what CLI11 did not take, in command-line order: a "--" word is a flag we do not know
+  // ("-x" and the like are arguments), and so is a "---name" CLI11 took for an argument
+  for (const std::string& word : app.remaining()) {
+    if (word.rfind("--", 0) == 0) throw unknown_flag(word);
+    throw UsageError(command_ + ": unexpected argument '" + word + "' (see --help)");
+  }
+  for (const std::string& word : words) {
+    if (word.rfind("--", 0) == 0) throw unknown_flag(word);
+    if (static_cast<int>(positional_.size()) >= max_positional)
+      throw UsageError(command_ + ": unexpected argument '" + word + "' (see --help)");
+    positional_.push_back(word);
+  }
+  for (std::size_t k = 0; k < specs_.size(); ++k) {
+    if (options[k]->count() > 1) throw UsageError(specs_[k].name + ": given twice");
+    if (options[k]->count() == 1)
+      values_.emplace(specs_[k].name, specs_[k].value.empty() ? "" : options[k]->results()[0]);
   }
 }
 

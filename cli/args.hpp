@@ -1,8 +1,8 @@
 // args.hpp: command-line flags for the hapto subcommands.
 //
-// Each subcommand declares its flags; anything else is refused with the nearest known
-// flag suggested, and so is a flag given twice. Values are parsed strictly, with the flag
-// named in every error.
+// Each subcommand declares its flags; CLI11 reads the command line (cli/args.cpp) and
+// anything else is refused with the nearest known flag suggested, and so is a flag given
+// twice. Values are parsed strictly, with the flag named in every error (docs/cli.md).
 #pragma once
 
 #include <map>

@@ -87,6 +87,57 @@ TEST(Flags, NonsenseValuesAreRefusedNamingTheFlag) {
   for (const auto& [args, flag] : cases) expect_refused(args, flag);
 }
 
+// the flag parser (CLI11 under hapto's messages): both spellings of a value, a negative
+// number as the next word, the refusals and their wording, --help anywhere
+TEST(Flags, AValueIsReadTheSameWithOrWithoutTheEqualsSign) {
+  const Result spaced = run("device fk --alpha -0.1,0.2,0.3 --wrist 0.1,0.2,0.3 --json");
+  const Result joined = run("device fk --alpha=-0.1,0.2,0.3 --wrist=0.1,0.2,0.3 --json");
+  ASSERT_EQ(spaced.status, 0) << spaced.out;
+  EXPECT_EQ(joined.status, 0) << joined.out;
+  EXPECT_EQ(joined.out, spaced.out);
+  // another value gives another answer: the value was read, not dropped
+  const Result other = run("device fk --alpha=0.1,0.2,0.3 --wrist 0.1,0.2,0.3 --json");
+  ASSERT_EQ(other.status, 0) << other.out;
+  EXPECT_NE(other.out, spaced.out);
+}
+
+TEST(Flags, UnknownMissingRepeatedAndStrayWordsAreRefusedAsBefore) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"device fk --alpah 0.1,0.2,0.3",
+       "device fk: unknown flag '--alpah' (did you mean '--alpha'?)"},
+      {"device fk --alpah=0.1,0.2,0.3",
+       "device fk: unknown flag '--alpah' (did you mean '--alpha'?)"},
+      {"device fk --alpha 0.1,0.2,0.3 ---json",
+       "device fk: unknown flag '---json' (did you mean '--json'?)"},
+      {"device fk --alpha 0.1,0.2,0.3 -- --json", "device fk: unknown flag '--'"},
+      {"device fk --alpha", "--alpha: needs a value A1,A2,A3"},
+      {"device fk --alpha=", "--alpha: needs a value A1,A2,A3"},
+      {"device fk --alpha 0.1,0.2,0.3 --json=1", "--json: takes no value"},
+      {"device fk --alpha 0.1,0.2,0.3 --json --json", "--json: given twice"},
+      {"device fk --alpha 0.1,0.2,0.3 --alpha=0.1,0.2,0.3", "--alpha: given twice"},
+      {"device fk --alpha 0.1,0.2,0.3 stray", "device fk: unexpected argument 'stray'"},
+      {"device fk --alpha 0.1,0.2,0.3 -x", "device fk: unexpected argument '-x'"},
+      {"scene check " + kScene + " " + kScene, "scene check: unexpected argument '" + kScene},
+      {"touch --help --bogus", "touch: unknown flag '--bogus'"},
+      {"touch --help=1", "--help: takes no value"},
+  };
+  for (const auto& [args, message] : cases) {
+    const Result r = run(args, "timeout 30");
+    EXPECT_EQ(r.status, 2) << args << "\n" << r.out;
+    EXPECT_NE(r.out.find("hapto: " + message), std::string::npos) << args << "\n" << r.out;
+  }
+}
+
+TEST(Flags, HelpMayStandAnywhereAndListsEveryFlag) {
+  for (const char* args : {"device fk --help", "device fk --alpha 0.1,0.2,0.3 -h"}) {
+    const Result r = run(args);
+    EXPECT_EQ(r.status, 0) << args << "\n" << r.out;
+    EXPECT_EQ(r.out.rfind("usage: hapto device fk [flags]", 0), 0u) << r.out;
+    for (const char* flag : {"--alpha A1,A2,A3", "--wrist", "--json", "--help"})
+      EXPECT_NE(r.out.find(flag), std::string::npos) << flag << "\n" << r.out;
+  }
+}
+
 TEST(ExitStatus, AnOutFolderThatCannotBeCreatedIsACommandLineError) {
   const fs::path dir = scratch("unwritable");
   std::ofstream(dir / "file") << "a file, not a folder\n";

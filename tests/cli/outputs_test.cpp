@@ -8,11 +8,15 @@
 // is an error (exit 4), for every command.
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
+#include "cli/json.hpp"
 #include "run_hapto.hpp"
 #include "tests/scratch_dir.hpp"
 
@@ -179,6 +183,147 @@ TEST(Outputs, StdoutTheDiskRefusesIsAnErrorForEveryCommand) {
   EXPECT_NE(read_whole_file(dir / "run" / "summary.json").find("\"physics_steps\""),
             std::string::npos);
   EXPECT_TRUE(fs::exists(dir / "run" / "trace.csv"));
+}
+
+// the report writer: what it writes is JSON a real parser (nlohmann's) reads back to the
+// very values written, whatever the strings hold
+const std::string kAwkward = std::string("quote \" backslash \\ slash / tab \t newline \n") +
+                             "bell \a nul-free C0 \x01\x1f DEL \x7f UTF-8 é ß 日本 🙂 end";
+
+TEST(Outputs, JsonStringsRoundTripThroughAParser) {
+  std::string every_c0;
+  for (char c = 1; c < 0x20; ++c) every_c0 += c;
+  hapto::cli::Json j;
+  j.begin_object()
+      .value("awkward", kAwkward)
+      .value(kAwkward.c_str(), "a key as awkward")
+      .value("c0", every_c0);
+  j.begin_array("list").value(nullptr, kAwkward).value(nullptr, "").end_array().end_object();
+  const std::string text = j.str();
+  EXPECT_EQ(text.find('\n'), std::string::npos) << text;  // one line: one object per line
+  const nlohmann::ordered_json v = nlohmann::ordered_json::parse(text);
+  EXPECT_EQ(v.at("awkward").get<std::string>(), kAwkward);
+  EXPECT_EQ(v.at(kAwkward).get<std::string>(), "a key as awkward");
+  EXPECT_EQ(v.at("c0").get<std::string>(), every_c0);
+  EXPECT_EQ(v.at("list").at(0).get<std::string>(), kAwkward);
+  // keys in the order written
+  std::vector<std::string> keys;
+  for (const auto& [key, member] : v.items()) keys.push_back(key);
+  EXPECT_EQ(keys, (std::vector<std::string>{"awkward", kAwkward, "c0", "list"}));
+}
+
+TEST(Outputs, JsonNumbersAndBytesThatAreNotUtf8StillParse) {
+  hapto::cli::Json j;
+  j.begin_object()
+      .value("nan", std::numeric_limits<double>::quiet_NaN())
+      .value("inf", -std::numeric_limits<double>::infinity())
+      .value("third", 1.0 / 3.0)
+      .value("tiny", 1.25e-300)
+      .value("big", 6.02214076e23)
+      .value("whole", 1000.0)
+      .value("count", 1LL << 53)
+      .value("negative", -7)
+      .value("yes", true)
+      .value("latin1", std::string("caf\xe9 \xff"))
+      .value("vector", Eigen::Vector3d(1.5, -2.0, 0.1))
+      .value("matrix", Eigen::Matrix3d::Identity().eval())
+      .end_object();
+  const std::string text = j.str();
+  const nlohmann::json v = nlohmann::json::parse(text);
+  EXPECT_TRUE(v.at("nan").is_null()) << text;
+  EXPECT_TRUE(v.at("inf").is_null()) << text;
+  EXPECT_NEAR(v.at("third").get<double>(), 1.0 / 3.0, 1e-10);
+  EXPECT_NEAR(v.at("tiny").get<double>() / 1.25e-300, 1.0, 1e-9);
+  EXPECT_NEAR(v.at("big").get<double>() / 6.02214076e23, 1.0, 1e-9);
+  EXPECT_EQ(v.at("whole").get<double>(), 1000.0);
+  EXPECT_EQ(v.at("count").get<long long>(), 1LL << 53);  // integers exact, not via a double
+  EXPECT_EQ(v.at("negative").get<int>(), -7);
+  EXPECT_TRUE(v.at("yes").get<bool>());
+  EXPECT_EQ(v.at("latin1").get<std::string>(), "caf\xef\xbf\xbd \xef\xbf\xbd");  // U+FFFD
+  EXPECT_EQ(v.at("vector"), nlohmann::json::parse("[1.5, -2, 0.1]"));
+  EXPECT_EQ(v.at("matrix"), nlohmann::json::parse("[[1, 0, 0], [0, 1, 0], [0, 0, 1]]"));
+  // the layout the reports and their tests read: ": " after a key, ", " between items
+  EXPECT_NE(text.find("\"yes\": true, \"latin1\""), std::string::npos) << text;
+  EXPECT_NE(text.find("\"matrix\": [[1.0, 0.0, 0.0], [0.0"), std::string::npos) << text;
+}
+
+TEST(Outputs, JsonRefusesAMalformedDocument) {
+  hapto::cli::Json open;
+  open.begin_object().value("a", 1);
+  EXPECT_THROW((void)open.str(), std::logic_error);  // an object still open
+  hapto::cli::Json keyless;
+  keyless.begin_object();
+  EXPECT_THROW(keyless.value(nullptr, 1), std::logic_error);
+  hapto::cli::Json closed;
+  EXPECT_THROW(closed.end_array(), std::logic_error);
+  hapto::cli::Json embedded;
+  embedded.begin_object().embed("inner", "{\"k\": [1, 2]}").end_object();
+  EXPECT_EQ(embedded.str(), "{\"inner\": {\"k\": [1, 2]}}");
+  EXPECT_ANY_THROW(hapto::cli::Json().begin_object().embed("inner", "{\"k\": ").end_object());
+}
+
+// a word for sh -c, whatever it holds
+std::string shell_quoted(const std::string& s) {
+  std::string q = "'";
+  for (const char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+TEST(Outputs, EveryReportParsesAndCarriesAwkwardPathsUnchanged) {
+  // a folder name with quotes, a backslash, a tab, a newline and UTF-8 in it
+  const fs::path dir = scratch("awkward") / "o'ut \"q\" \\ \t\n é日本";
+  fs::create_directories(dir);
+  fs::copy_file(kScene, dir / "scene.yaml");
+  const std::string scene = (dir / "scene.yaml").string();
+  const std::string rec = (dir / "r.haptorec").string();
+  const std::string run_dir = (dir / "run").string();
+  const std::vector<std::string> commands = {
+      "run --duration 0.2 --no-frames --json --record " + shell_quoted(rec) + " --out " +
+          shell_quoted(run_dir),
+      "replay --json " + shell_quoted(rec),
+      "scene check --json " + shell_quoted(scene),
+      "scene check --json " + shell_quoted((dir / "missing.yaml").string()),
+      "device report --json",
+      "device fk --alpha 0.1,0.2,0.3 --json",
+      "device fk --alpha 100,100,100 --json",
+      "device ik --position 0.05,0.01,0.02 --json",
+      "device ik --position 1,0,0 --json",
+      "touch --mesh icosphere:3 --sphere-radius 0.05 --ticks 200 --json",
+      "eval tracking --quick --json",
+      "passivity --mass 1 --damping 1 --duration 0.1 --json --out " +
+          shell_quoted((dir / "passivity").string()),
+      "capture " + shell_quoted(scene) + " --frames 2 --size 32x32 --json --out " +
+          shell_quoted((dir / "capture").string()),
+  };
+  const fs::path stdout_file = dir.parent_path() / "stdout.json";
+  for (const std::string& cmd : commands) {
+    const Result r = hapto_test::run_stdout_to(cmd, shell_quoted(stdout_file.string()));
+    EXPECT_LE(r.status, 3) << cmd << "\n" << r.out;
+    const std::string text = read_whole_file(stdout_file);
+    // one object on one line
+    ASSERT_FALSE(text.empty()) << cmd << "\n" << r.out;
+    EXPECT_EQ(text.find('\n'), text.size() - 1) << cmd << "\n" << text;
+    nlohmann::ordered_json v;
+    ASSERT_NO_THROW(v = nlohmann::ordered_json::parse(text)) << cmd << "\n" << text;
+    EXPECT_TRUE(v.is_object()) << cmd;
+    if (v.contains("out_dir")) {
+      EXPECT_EQ(v["out_dir"].get<std::string>().rfind(dir.string(), 0), 0u) << cmd;
+    }
+    if (cmd.rfind("scene check", 0) == 0) {
+      EXPECT_EQ(v.at("scene").get<std::string>().rfind(dir.string(), 0), 0u) << text;
+    }
+  }
+  // the files the commands wrote parse too, and name the folder as it is spelled
+  for (const fs::path& file : {dir / "run" / "summary.json", dir / "passivity" / "summary.json"}) {
+    nlohmann::json v;
+    ASSERT_NO_THROW(v = nlohmann::json::parse(read_whole_file(file))) << file;
+    if (v.contains("out_dir")) {
+      EXPECT_EQ(v.at("out_dir").get<std::string>(), file.parent_path().string());
+    }
+  }
+  const nlohmann::json summary =
+      nlohmann::json::parse(read_whole_file(dir / "run" / "summary.json"));
+  EXPECT_EQ(summary.at("out_dir").get<std::string>(), run_dir);
 }
 
 }  // namespace
