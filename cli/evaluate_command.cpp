@@ -8,6 +8,7 @@
 #include "cli/args.hpp"
 #include "cli/device_commands.hpp"
 #include "cli/eval_commands.hpp"
+#include "cli/json.hpp"
 #include "cli/report_files.hpp"
 #include "hapto/device/model/model_io.hpp"
 #include "hapto/lab/report.hpp"
@@ -47,16 +48,17 @@ int run_evaluate_command(const std::vector<std::string>& argv) {
   }
 
   // the experiments on the simulated device
-  std::string all = "{\"device_report\": " + report_json;
+  Json all;
+  all.begin_object().embed("device_report", report_json);
   for (const char* which : {"gravity", "static", "tracking"}) {
     const std::string dir = (std::filesystem::path(out) / (std::string("eval-") + which)).string();
     const EvalOutcome o = run_experiment(which, "sim", dir, quick);
-    all += std::string(", \"") + which + "\": " + o.json;
+    all.embed(which, o.json);
     if (!json) std::cout << o.text << "\n  wrote " << dir << "\n" << std::flush;
   }
-  all += ", \"out_dir\": \"" + out + "\"}";
-  write_file_atomic((std::filesystem::path(out) / "summary.json").string(), all + "\n");
-  if (json) std::cout << all << "\n";
+  all.value("out_dir", out).end_object();  // escaped: a folder name may hold a quote
+  write_file_atomic((std::filesystem::path(out) / "summary.json").string(), all.str() + "\n");
+  if (json) std::cout << all.str() << "\n";
   return rep.workspace_reach.ok ? 0 : 1;
 }
 

@@ -290,6 +290,7 @@ TEST(Outputs, EveryReportParsesAndCarriesAwkwardPathsUnchanged) {
       "device ik --position 1,0,0 --json",
       "touch --mesh icosphere:3 --sphere-radius 0.05 --ticks 200 --json",
       "eval tracking --quick --json",
+      "evaluate --quick --json --out " + shell_quoted((dir / "evaluate").string()),
       "passivity --mass 1 --damping 1 --duration 0.1 --json --out " +
           shell_quoted((dir / "passivity").string()),
       "capture " + shell_quoted(scene) + " --frames 2 --size 32x32 --json --out " +
@@ -314,7 +315,10 @@ TEST(Outputs, EveryReportParsesAndCarriesAwkwardPathsUnchanged) {
     }
   }
   // the files the commands wrote parse too, and name the folder as it is spelled
-  for (const fs::path& file : {dir / "run" / "summary.json", dir / "passivity" / "summary.json"}) {
+  for (const fs::path& file :
+       {dir / "run" / "summary.json", dir / "passivity" / "summary.json",
+        dir / "evaluate" / "summary.json", dir / "evaluate" / "eval-gravity" / "summary.json",
+        dir / "evaluate" / "device-report" / "report.json"}) {
     nlohmann::json v;
     ASSERT_NO_THROW(v = nlohmann::json::parse(read_whole_file(file))) << file;
     if (v.contains("out_dir")) {
