@@ -13,6 +13,7 @@ add_custom_command(
 hapto_library(device
   src/device.cpp
   src/device_spec.cpp
+  src/kinematic_device.cpp
   src/model/capability.cpp
   src/model/gravity.cpp
   src/model/identification.cpp
@@ -22,6 +23,7 @@ hapto_library(device
   src/model/reference_model.cpp
   src/model/workspace.cpp
   src/model/wrist.cpp
+  src/sim/ideal_device.cpp
   src/sim/sim_device.cpp
   src/sim/sim_plant.cpp
   ${embedded_model})

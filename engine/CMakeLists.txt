@@ -19,6 +19,7 @@ hapto_library(engine
   src/geometry/world_broadphase.cpp
   src/haptics/haptic_bodies.cpp
   src/haptics/haptic_loop.cpp
+  src/haptics/haptic_loop_thread.cpp
   src/haptics/haptic_world.cpp
   src/haptics/passivity_control.cpp
   src/haptics/proxy.cpp

@@ -24,6 +24,8 @@ hapto_test(device_tests hapto::device
   device/identification_test.cpp
   device/capability_test.cpp
   device/device_spec_test.cpp
+  device/ideal_device_test.cpp
+  device/kinematic_device_test.cpp
   device/model_io_test.cpp
   device/sim_plant_test.cpp)
 

@@ -5,6 +5,7 @@
 
 #include "hapto/core/yaml_reader.hpp"
 #include "hapto/device/model/model_io.hpp"
+#include "hapto/device/sim/ideal_device.hpp"
 #include "hapto/device/sim/sim_device.hpp"
 #ifdef HAPTO_HAS_SERIAL
 #include "hapto/device/serial/serial_device.hpp"
@@ -28,11 +29,14 @@ DeviceSpec parse_device_spec(const std::string& text, const std::string& where, 
   if (kind == "sim") {
     spec.kind = DeviceKind::sim;
     if (has_argument && argument.empty()) fail("sim: needs a model file: sim:MODEL.yaml");
+  } else if (kind == "ideal") {
+    spec.kind = DeviceKind::ideal;
+    if (has_argument) fail("ideal takes no argument: ideal");
   } else if (kind == "serial") {
     spec.kind = DeviceKind::serial;
     if (argument.empty()) fail("serial needs a path: serial:/dev/ttyACM0");
   } else {
-    fail("unknown device '" + text + "' (expected sim, sim:MODEL.yaml or serial:PATH)");
+    fail("unknown device '" + text + "' (expected sim, sim:MODEL.yaml, ideal or serial:PATH)");
   }
   return spec;
 }
@@ -52,8 +56,20 @@ std::unique_ptr<Device> make_device(const DeviceSpec& spec) {
 #else
       throw std::runtime_error("this build has no serial link");
 #endif
+    case DeviceKind::ideal:
+      break;
   }
-  throw std::logic_error("make_device: unknown device kind");
+  throw std::invalid_argument("device '" + spec.text + "' has no joints");
+}
+
+std::unique_ptr<HapticDevice> make_haptic_device(const DeviceSpec& spec,
+                                                 const KinematicDeviceDef& kinematics) {
+  if (spec.kind == DeviceKind::ideal) {
+    IdealDeviceDef def;
+    def.virtual_time = false;
+    return std::make_unique<IdealDevice>(def);
+  }
+  return std::make_unique<KinematicDevice>(make_device(spec), kinematics);
 }
 
 }  // namespace hapto::device

@@ -45,7 +45,7 @@ TEST(DeviceSpec, ABadNameIsAnInputErrorWhereItWasGiven) {
     ADD_FAILURE() << text << ": accepted";
     return std::string();
   };
-  EXPECT_NE(refusal("phantom").find("expected sim, sim:MODEL.yaml or serial:PATH"),
+  EXPECT_NE(refusal("phantom").find("expected sim, sim:MODEL.yaml, ideal or serial:PATH"),
             std::string::npos);
   EXPECT_NE(refusal("").find("unknown device"), std::string::npos);
   EXPECT_NE(refusal("sim:").find("sim:MODEL.yaml"), std::string::npos);

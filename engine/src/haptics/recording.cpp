@@ -1,7 +1,8 @@
 // recording.cpp: the recording file (little-endian, append-only records).
 //
 // "HAPTOREC" u32 version, then the header (strings as u32 length + bytes, doubles, u8),
-// then records: u8 tag ('T' tick, 'S' step) and its fields in a fixed order.
+// then records: u8 tag ('T' tick at the joints, 'C' tick of a Cartesian device, 'S' step)
+// and its fields in a fixed order. Version 2 added 'C'; version 1 files read unchanged.
 #include "hapto/engine/haptics/recording.hpp"
 
 #include <fcntl.h>
@@ -20,7 +21,8 @@ namespace hapto::engine {
 namespace {
 
 constexpr char kMagic[8] = {'H', 'A', 'P', 'T', 'O', 'R', 'E', 'C'};
-constexpr std::uint32_t kVersion = 1;
+constexpr std::uint32_t kVersion = 2;
+constexpr std::uint32_t kOldestVersion = 1;  // the versions this build reads
 // the largest recording read back: 6 h at 1 kHz [bytes]
 constexpr std::uintmax_t kMaxRecordingBytes = std::uintmax_t{4} << 30;
 
@@ -70,7 +72,28 @@ struct Reader {
   }
 };
 
+void encode_cartesian(const TickRecord& r, Bytes& b) {
+  b.put('C');
+  b.put(r.tick);
+  b.put(r.tool.t);
+  b.put(r.tool.sequence);
+  b.put(r.tool.status);
+  b.put3(r.tool.p_DT);
+  for (int c = 0; c < 3; ++c) b.put3(r.tool.R_DT.col(c));
+  b.put3(r.tool.v_DT);
+  b.put3(r.tool.w_DT);
+  b.put(r.tool.gripper_rad);
+  b.put(r.tool.gripper_rate_rad_per_s);
+  b.put3(r.tool_sent.f_D);
+  b.put3(r.tool_sent.tau_D);
+  b.put(r.tool_sent.gripper_force_n);
+  b.put(r.tool_sent.weight_hold);
+  b.put(r.poses_step);
+  b.put(r.flags);
+}
+
 void encode(const TickRecord& r, Bytes& b) {
+  if (r.cartesian) return encode_cartesian(r, b);
   b.put('T');
   b.put(r.tick);
   b.put(r.sample.t);
@@ -210,10 +233,10 @@ Recording read_recording(const std::string& path) {
   }
   Reader r{buf, 8};
   const auto version = r.get<std::uint32_t>();
-  if (version != kVersion) {
-    throw InputError(
-        path, 0, 0, "version",
-        std::to_string(version) + " (this build reads " + std::to_string(kVersion) + ")");
+  if (version < kOldestVersion || version > kVersion) {
+    throw InputError(path, 0, 0, "version",
+                     std::to_string(version) + " (this build reads " +
+                         std::to_string(kOldestVersion) + " to " + std::to_string(kVersion) + ")");
   }
   Recording rec;
   rec.header.scene = r.str(1 << 16);
@@ -251,6 +274,26 @@ Recording read_recording(const std::string& path) {
       t.sample.gripper_dot = r.get<double>();
       t.sent.tau = r.get3();
       t.sent.gripper_tau = r.get<double>();
+      t.poses_step = r.get<std::uint64_t>();
+      t.flags = r.get<std::uint32_t>();
+      if (r.ok) rec.ticks.push_back(t);
+    } else if (tag == 'C' && version >= 2) {
+      TickRecord t;
+      t.cartesian = true;
+      t.tick = r.get<std::uint64_t>();
+      t.tool.t = r.get<double>();
+      t.tool.sequence = r.get<std::uint32_t>();
+      t.tool.status = r.get<std::uint32_t>();
+      t.tool.p_DT = r.get3();
+      for (int c = 0; c < 3; ++c) t.tool.R_DT.col(c) = r.get3();
+      t.tool.v_DT = r.get3();
+      t.tool.w_DT = r.get3();
+      t.tool.gripper_rad = r.get<double>();
+      t.tool.gripper_rate_rad_per_s = r.get<double>();
+      t.tool_sent.f_D = r.get3();
+      t.tool_sent.tau_D = r.get3();
+      t.tool_sent.gripper_force_n = r.get<double>();
+      t.tool_sent.weight_hold = r.get<double>();
       t.poses_step = r.get<std::uint64_t>();
       t.flags = r.get<std::uint32_t>();
       if (r.ok) rec.ticks.push_back(t);

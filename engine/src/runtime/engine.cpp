@@ -20,9 +20,18 @@ EngineDef engine_def_for(const SceneModel& scene) {
   return d;
 }
 
-Engine::Engine(const SceneModel& scene, device::Device& device, EngineDef def)
+Engine::Engine(const SceneModel& scene, device::HapticDevice& device, EngineDef def)
+    : Engine(scene, nullptr, &device, std::move(def)) {}
+
+Engine::Engine(const SceneModel& scene, device::Device& joints, EngineDef def)
+    : Engine(scene, std::make_unique<device::KinematicDevice>(joints, kinematic_def_of(def.haptic)),
+             nullptr, def) {}
+
+Engine::Engine(const SceneModel& scene, std::unique_ptr<device::KinematicDevice> owned,
+               device::HapticDevice* device, EngineDef def)
     : scene_(scene),
-      device_(device),
+      owned_device_(std::move(owned)),
+      device_(device ? *device : *owned_device_),
       def_(std::move(def)),
       step_time_(std::make_unique<DurationHistogram>()) {
   if (!(def_.frame_rate_hz >= 0.0 && def_.frame_rate_hz <= 1000.0)) {

@@ -19,7 +19,28 @@ bool same_bits(const device::JointCommand& a, const device::JointCommand& b) {
   return std::memcmp(x, y, sizeof x) == 0;
 }
 
+bool same_bits(const device::ToolCommand& a, const device::ToolCommand& b) {
+  const double x[8] = {a.f_D[0],   a.f_D[1],   a.f_D[2],          a.tau_D[0],
+                       a.tau_D[1], a.tau_D[2], a.gripper_force_n, a.weight_hold};
+  const double y[8] = {b.f_D[0],   b.f_D[1],   b.f_D[2],          b.tau_D[0],
+                       b.tau_D[1], b.tau_D[2], b.gripper_force_n, b.weight_hold};
+  return std::memcmp(x, y, sizeof x) == 0;
+}
+
 }  // namespace
+
+ReplayToolDevice::ReplayToolDevice(const std::vector<TickRecord>& ticks) : ticks_(ticks) {
+  caps_.name = "replay";
+}
+
+bool ReplayToolDevice::read(device::ToolSample& sample) noexcept {
+  if (next_ >= ticks_.size()) {
+    sample.status = device::kStatusLinkFault;
+    return false;
+  }
+  sample = ticks_[next_++].tool;
+  return true;
+}
 
 ReplayDevice::ReplayDevice(device::DeviceModel model, const std::vector<TickRecord>& ticks)
     : Device(std::move(model)), ticks_(ticks) {}
@@ -38,7 +59,13 @@ bool ReplayDevice::advance(double) noexcept { return true; }
 bool ReplayDevice::send(const device::JointCommand&) noexcept { return true; }
 
 device::DeviceModel replay_device_model(const RecordingHeader& h) {
-  return device::device_model_of(device::parse_device_spec(h.device, "recording", 0, 0, "device"));
+  // sim and sim:FILE name their model; any other device (serial, or a name this build does
+  // not know) ran the built-in one
+  const std::string& name = h.device;
+  if (name.rfind("sim:", 0) == 0 && name.size() > 4) {
+    return device::device_model_of(device::parse_device_spec(name, "recording", 0, 0, "device"));
+  }
+  return device::default_device_model();
 }
 
 ReplayResult replay(const SceneModel& scene, const Recording& rec, EngineDef def) {
@@ -46,8 +73,19 @@ ReplayResult replay(const SceneModel& scene, const Recording& rec, EngineDef def
   def.physics.step_s = rec.header.physics_step_s;
   def.physics_enabled = rec.header.physics;
   def.frame_rate_hz = 0.0;
-  ReplayDevice device(replay_device_model(rec.header), rec.ticks);
-  Engine engine(scene, device, def);
+  // the device the recording was made on: at its joints, or Cartesian
+  const bool cartesian = !rec.ticks.empty() && rec.ticks.front().cartesian;
+  std::unique_ptr<ReplayDevice> joints;
+  std::unique_ptr<ReplayToolDevice> tool;
+  std::unique_ptr<Engine> engine_owner;
+  if (cartesian) {
+    tool = std::make_unique<ReplayToolDevice>(rec.ticks);
+    engine_owner = std::make_unique<Engine>(scene, *tool, def);
+  } else {
+    joints = std::make_unique<ReplayDevice>(replay_device_model(rec.header), rec.ticks);
+    engine_owner = std::make_unique<Engine>(scene, *joints, def);
+  }
+  Engine& engine = *engine_owner;
   HapticLoop& loop = engine.haptic();
   PhysicsWorld* physics = engine.physics();
 
@@ -79,7 +117,17 @@ ReplayResult replay(const SceneModel& scene, const Recording& rec, EngineDef def
     ++out.ticks;
     history[r.tick % kHistory] = loop.bodies().impulses();
     // the command, bit for bit
-    const device::JointCommand& sent = device.last_sent();
+    if (cartesian) {
+      const device::ToolCommand& sent = loop.last_command();
+      if (!same_bits(sent, r.tool_sent)) {
+        if (out.mismatches++ == 0) out.first_mismatch = r.tick;
+        out.max_force_difference =
+            std::max({out.max_force_difference, (sent.f_D - r.tool_sent.f_D).cwiseAbs().maxCoeff(),
+                      std::abs(sent.gripper_force_n - r.tool_sent.gripper_force_n)});
+      }
+      continue;
+    }
+    const device::JointCommand& sent = joints->last_sent();
     if (!same_bits(sent, r.sent)) {
       if (out.mismatches++ == 0) out.first_mismatch = r.tick;
       out.max_torque_difference =

@@ -58,4 +58,13 @@ std::unique_ptr<device::SimDevice> open_scene_sim_device(const SceneModel& scene
   return dev;
 }
 
+std::unique_ptr<device::IdealDevice> open_scene_ideal_device(const SceneModel& scene,
+                                                             device::IdealDeviceDef def) {
+  if (!scene.def.run.hand.empty()) def.start_position = scene.def.run.hand.front().position_m;
+  auto dev = std::make_unique<device::IdealDevice>(def);
+  dev->open();
+  dev->set_hand(scripted_hand(scene.def.run));
+  return dev;
+}
+
 }  // namespace hapto::engine

@@ -4,17 +4,20 @@
 //   sim              the simulated delta with the built-in model
 //   sim:MODEL.yaml   the simulated delta of a model file
 //   serial:PATH      the paper's prototype (or hapto-emulator) over the framed protocol
+//   ideal            a simulated 3-DOF Cartesian point mass, no kinematics (ideal_device.hpp)
 #pragma once
 
 #include <memory>
 #include <string>
 
 #include "hapto/device/device.hpp"
+#include "hapto/device/haptic_device.hpp"
+#include "hapto/device/kinematic_device.hpp"
 #include "hapto/device/model/model.hpp"
 
 namespace hapto::device {
 
-enum class DeviceKind { sim, serial };
+enum class DeviceKind { sim, serial, ideal };
 
 struct DeviceSpec {
   DeviceKind kind = DeviceKind::sim;
@@ -22,7 +25,9 @@ struct DeviceSpec {
   std::string text;  // the name as given
 
   // runs on the host's simulation (and may run on virtual time)
-  bool simulated() const noexcept { return kind == DeviceKind::sim; }
+  bool simulated() const noexcept { return kind != DeviceKind::serial; }
+  // a mechanism with joints underneath (the delta), not a Cartesian device
+  bool has_joints() const noexcept { return kind != DeviceKind::ideal; }
 };
 
 // the device a name means; hapto::InputError naming `where` (a file or "--device"), its
@@ -30,11 +35,17 @@ struct DeviceSpec {
 DeviceSpec parse_device_spec(const std::string& text, const std::string& where = "--device",
                              int line = 0, int column = 0, const std::string& field = "device");
 
-// the model of the device: the model file of sim:FILE, else the built-in model (a serial
-// device is the prototype the built-in model describes)
+// the model of a device with joints: the model file of sim:FILE, else the built-in model (a
+// serial device is the prototype the built-in model describes)
 DeviceModel device_model_of(const DeviceSpec& spec);
 
-// the device, not yet opened (open() may throw std::runtime_error with the reason)
+// the joint-level device, not yet opened (open() may throw std::runtime_error with the
+// reason); std::invalid_argument for a device without joints
 std::unique_ptr<Device> make_device(const DeviceSpec& spec);
+
+// the Cartesian device the engine speaks to, not yet opened: the delta's joint device under
+// a KinematicDevice, or the ideal device on the wall clock
+std::unique_ptr<HapticDevice> make_haptic_device(const DeviceSpec& spec,
+                                                 const KinematicDeviceDef& kinematics = {});
 
 }  // namespace hapto::device

@@ -1,10 +1,15 @@
 // haptic_loop.hpp: the 1 kHz haptic tick and the thread that runs it.
 //
-// Each tick: device read -> forward kinematics -> workspace map -> proxy -> force ->
-// torque tau = J^T F + G(alpha) -> device write. No heap allocation, no locks, no
-// exceptions, bounded work; every fault becomes a counted event and zero force. The loop
-// runs on its own thread at absolute deadlines (clock_nanosleep, TIMER_ABSTIME), or,
-// when the device runs on virtual time, steps the device's clock instead of sleeping.
+// Each tick is a list of stages on one per-tick record (haptic_loop.cpp):
+//   read -> kinematics (device frame D to world W) -> bodies -> contact -> guard ->
+//   write -> publish and record
+// against a Cartesian device (device/haptic_device.hpp); the paper's delta is one, its
+// FK and tau = J^T F + G(alpha) inside (device/kinematic_device.hpp). All safety (faults,
+// ramps, clip, runaway, watchdog, non-finite values) is the guard stage's. No heap
+// allocation, no locks, no exceptions, bounded work; every fault becomes a counted event
+// and zero force. The loop runs on its own thread at absolute deadlines (clock_nanosleep,
+// TIMER_ABSTIME), or, when the device runs on virtual time, steps the device's clock
+// instead of sleeping.
 #pragma once
 
 #include <atomic>
@@ -16,9 +21,11 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include <memory>
 #include "hapto/core/triple_buffer.hpp"
 #include "hapto/device/device.hpp"
-#include "hapto/device/model/gravity.hpp"
+#include "hapto/device/haptic_device.hpp"
+#include "hapto/device/kinematic_device.hpp"
 #include "hapto/engine/haptics/haptic_bodies.hpp"
 #include "hapto/engine/haptics/haptic_world.hpp"
 #include "hapto/engine/haptics/passivity_control.hpp"
@@ -54,7 +61,9 @@ struct HapticLoopDef {
   // at 57,000 rpm): a fault, like an angle beyond the joint limits; a fast hand is the
   // runaway check's
   double max_joint_rate_rad_per_s = 500.0;
-  double watchdog_hold_s = 0.2;   // force stays off this long after an event [s]
+  double watchdog_hold_s = 0.2;  // force stays off this long after an event [s]
+  // a joint-level device (the delta) is run through a KinematicDevice with these
+  // (gravity_compensation and max_joint_rate_rad_per_s above too)
   double gripper_lever_m = 0.02;  // finger force -> gripper sector torque [m]
   // real-time thread settings, each tried and reported
   bool sched_fifo = true;
@@ -115,7 +124,10 @@ struct RealtimeReport {
 
 class HapticLoop {
  public:
-  HapticLoop(device::Device& device, const HapticWorld& world, HapticLoopDef def = {});
+  // on a Cartesian device that outlives the loop
+  HapticLoop(device::HapticDevice& device, const HapticWorld& world, HapticLoopDef def = {});
+  // on a joint-level device (the delta), through a KinematicDevice made from def
+  HapticLoop(device::Device& joints, const HapticWorld& world, HapticLoopDef def = {});
   ~HapticLoop();
   HapticLoop(const HapticLoop&) = delete;
   HapticLoop& operator=(const HapticLoop&) = delete;
@@ -157,6 +169,11 @@ class HapticLoop {
   double first_tick_time() const noexcept { return t_start_; }
   const ProxyState& proxy() const noexcept { return proxy_; }
   const RealtimeReport& realtime() const noexcept { return rt_; }
+  // the device the loop speaks to (the KinematicDevice it made over a joint-level one)
+  device::HapticDevice& device() noexcept { return device_; }
+  const device::HapticDevice& device() const noexcept { return device_; }
+  // the command the latest tick sent (zero force, weight_hold 0 after write_zero)
+  const device::ToolCommand& last_command() const noexcept { return last_command_; }
   // the haptic thread's own copy of the world (bodies move in it)
   const HapticWorld& world() const noexcept { return world_; }
   HapticBodies& bodies() noexcept { return bodies_; }
@@ -167,19 +184,52 @@ class HapticLoop {
 
   // record every tick (set before start(); the recorder outlives the loop's run)
   void set_recorder(Recorder* recorder) noexcept { recorder_ = recorder; }
-  // turn force off for watchdog_hold_s as the watchdog does (replay, fault tests)
+  // turn force off for watchdog_hold_s as the watchdog does on the wall clock (missed
+  // deadlines, an overrun budget), and say so in the recording (replay, fault tests)
   void trip_watchdog() noexcept;
 
   // inject the time a tick took on top of its real compute (fault tests) [s]
   void inject_compute_delay(double seconds) noexcept { injected_delay_s_ = seconds; }
 
  private:
-  void run() noexcept;
-  void setup_realtime();
+  // what one tick works on, stage after stage
+  struct TickData {
+    double wall_start_s = 0.0;
+    bool ramp_down = false;     // a stop was asked for
+    std::uint32_t flags = 0;    // record flags
+    device::ToolSample sample;  // read
+    bool zero = false;          // send zero force (a fault, a hold, the end of a stop)
+    Eigen::Vector3d p_D = Eigen::Vector3d::Zero(), v_D = Eigen::Vector3d::Zero();
+    Eigen::Vector3d p_W = Eigen::Vector3d::Zero(), v_W = Eigen::Vector3d::Zero();
+    Eigen::Matrix3d R_W = Eigen::Matrix3d::Identity();
+    ContactForce contact;
+    CouplingForce coupling;
+    Eigen::Vector3d F_D = Eigen::Vector3d::Zero();  // force on the hand, after the guard [N]
+    double scale = 0.0;                             // ramps and clip applied to the force
+    double weight_hold = 1.0;                       // the stop's fade of the device's own weight
+  };
+
+  // on `device`, or (nullptr) on the owned one
+  HapticLoop(std::unique_ptr<device::KinematicDevice> owned, device::HapticDevice* device,
+             const HapticWorld& world, HapticLoopDef def);
+
+  // the stages of a tick, in order
+  void read_stage(TickData& k) noexcept;
+  void kinematics_stage(TickData& k) noexcept;
+  void bodies_stage(TickData& k) noexcept;
+  void contact_stage(TickData& k) noexcept;
+  void guard_stage(TickData& k) noexcept;
+  void write_stage(TickData& k) noexcept;
+  void publish_stage(TickData& k) noexcept;
+  void record_stage(const TickData& k) noexcept;
+
+  // the guard's rules, each one thing
+  double fade_in_factor(double t) noexcept;          // 0 .. 1 after start or a long off
   double ramp_down_factor(bool requested) noexcept;  // 1 .. 0 over force_ramp_down_s
-  // the faults of a sample before any force: a failed read, a fault bit, angles or rates
-  // beyond the limits; counts them and returns true when the tick must send zero
-  bool sample_faulted(bool read_ok) noexcept;
+  void check_runaway(const TickData& k) noexcept;    // a handle faster than any hand
+  void check_compute_budget(const TickData& k) noexcept;
+  // force off for watchdog_hold_s (counted as a watchdog event)
+  void hold_force_off() noexcept;
   // a free proxy at the hand, with no constraint planes
   void restart_proxy_at(const Eigen::Vector3d& p_W) noexcept;
   // the proxy at the hand, with every object the hand is inside turned off
@@ -187,16 +237,18 @@ class HapticLoop {
   // turns an object the hand started inside back on once the hand is out of it
   void release_objects_left(const Eigen::Vector3d& p_W) noexcept;
 
-  device::Device& device_;
+  void run() noexcept;
+  void setup_realtime();
+
+  std::unique_ptr<device::KinematicDevice> owned_device_;  // over a joint-level device
+  device::HapticDevice& device_;
   HapticWorld world_;
   HapticBodies bodies_;
   HapticLoopDef def_;
-  device::LumpedGravity gravity_;
   PassivityController pc_;
   double period_s_;
 
   // per-thread state, preallocated
-  device::JointSample sample_;
   ProxyState proxy_;
   HapticState state_;
   LoopCounters counters_;
@@ -205,11 +257,13 @@ class HapticLoop {
   TripleBuffer<HapticState> mailbox_;
   TripleBuffer<HapticInput> inbox_;
   HapticInput input_;
+  device::ToolCommand last_command_;
   double t_start_ = -1.0;        // device time of the first tick [s]
   double t_last_served_ = -1.0;  // device time of the latest valid sample [s]
-  Eigen::Vector3d last_p_D_ = Eigen::Vector3d::Zero();  // the last pose FK gave [m]
+  double t_latest_ = 0.0;        // device time of the latest sample read [s]
+  Eigen::Vector3d last_p_D_ = Eigen::Vector3d::Zero();  // the last pose the device gave [m]
   double ramp_start_ = -1.0;          // device time the force last began to fade in [s]
-  double last_force_t_ = -1.0;        // device time of the last tick that sent torque [s]
+  double last_force_t_ = -1.0;        // device time of the last tick that sent force [s]
   std::vector<char> inside_;          // per object: the hand is inside, its force is off
   std::vector<char> started_inside_;  // per object: inside_ was ever set
   int inside_count_ = 0;              // objects in inside_
@@ -230,5 +284,8 @@ class HapticLoop {
   std::atomic<bool> running_{false};
   std::atomic<bool> stop_requested_{false};
 };
+
+// the KinematicDevice settings of a loop's def (for a joint-level device)
+device::KinematicDeviceDef kinematic_def_of(const HapticLoopDef& def);
 
 }  // namespace hapto::engine

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "hapto/device/device.hpp"
+#include "hapto/device/haptic_device.hpp"
 
 namespace hapto::engine {
 
@@ -28,8 +29,13 @@ enum RecordFlags : std::uint32_t {
 
 struct TickRecord {
   std::uint64_t tick = 0;
+  // a device with joints (the delta): what was read and sent at the joints ('T' records)
   device::JointSample sample;
   device::JointCommand sent;
+  // a Cartesian device: what was read and sent there ('C' records)
+  bool cartesian = false;
+  device::ToolSample tool;
+  device::ToolCommand tool_sent;
   std::uint64_t poses_step = 0;  // physics step whose poses the tick had
   std::uint32_t flags = 0;
 };

@@ -53,8 +53,10 @@ struct EngineCounters {
 
 class Engine {
  public:
-  // the scene model and device outlive the engine
-  Engine(const SceneModel& scene, device::Device& device, EngineDef def);
+  // the scene model and device outlive the engine: a Cartesian device, or a joint-level
+  // one (the delta) run through a KinematicDevice made from def.haptic
+  Engine(const SceneModel& scene, device::HapticDevice& device, EngineDef def);
+  Engine(const SceneModel& scene, device::Device& joints, EngineDef def);
   ~Engine();
   Engine(const Engine&) = delete;
   Engine& operator=(const Engine&) = delete;
@@ -101,8 +103,12 @@ class Engine {
   void physics_thread() noexcept;
   void drain_recording() noexcept;
 
+  Engine(const SceneModel& scene, std::unique_ptr<device::KinematicDevice> owned,
+         device::HapticDevice* device, EngineDef def);
+
   const SceneModel& scene_;
-  device::Device& device_;
+  std::unique_ptr<device::KinematicDevice> owned_device_;  // over a joint-level device
+  device::HapticDevice& device_;
   EngineDef def_;
   std::unique_ptr<PhysicsWorld> physics_;
   std::unique_ptr<HapticLoop> loop_;

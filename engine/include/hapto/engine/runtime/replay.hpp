@@ -16,7 +16,8 @@
 
 namespace hapto::engine {
 
-// a device that plays recorded joint samples (virtual time; sends are kept, not sent)
+// a joint-level device that plays recorded joint samples (virtual time; sends are kept,
+// not sent): a recording of the delta replays through the same KinematicDevice
 class ReplayDevice final : public device::Device {
  public:
   ReplayDevice(device::DeviceModel model, const std::vector<TickRecord>& ticks);
@@ -36,12 +37,34 @@ class ReplayDevice final : public device::Device {
   bool open_ = true;
 };
 
+// a Cartesian device that plays recorded tool samples (a recording of a device without
+// joints, such as the ideal device)
+class ReplayToolDevice final : public device::HapticDevice {
+ public:
+  explicit ReplayToolDevice(const std::vector<TickRecord>& ticks);
+  void open() override { open_ = true; }
+  void close() noexcept override { open_ = false; }
+  bool is_open() const noexcept override { return open_; }
+  bool read(device::ToolSample& sample) noexcept override;
+  bool write(const device::ToolCommand&) noexcept override { return true; }
+  bool write_zero() noexcept override { return true; }
+  bool advance(double) noexcept override { return true; }
+  const device::HapticCapabilities& capabilities() const noexcept override { return caps_; }
+
+ private:
+  const std::vector<TickRecord>& ticks_;
+  device::HapticCapabilities caps_;
+  std::size_t next_ = 0;
+  bool open_ = true;
+};
+
 struct ReplayResult {
   std::size_t ticks = 0;
   std::size_t steps = 0;
   std::size_t mismatches = 0;        // ticks whose command differs in any bit
   std::size_t first_mismatch = 0;    // tick number of the first (0: none)
-  double max_torque_difference = 0;  // [N m]
+  double max_torque_difference = 0;  // a recording at the joints [N m]
+  double max_force_difference = 0;   // a recording of a Cartesian device [N]
 };
 
 // the device model the recording's device name stands for (sim, sim:FILE; others: the
