@@ -56,7 +56,7 @@ void gravity_files(const std::filesystem::path& d, const GravityResult& r) {
   std::ostringstream csv;
   csv << "point,x_m,y_m,z_m,before_fx_n,before_fy_n,before_fz_n,residual_mean_n,residual_std_n,"
          "residual_identified_mean_n,residual_identified_std_n\n";
-  std::vector<double> idx, nominal, identified;
+  std::vector<double> idx, nominal, identified, nominal_std, identified_std;
   for (std::size_t i = 0; i < r.points.size(); ++i) {
     const GravityPoint& p = r.points[i];
     csv << i + 1 << ',' << p.p.x() << ',' << p.p.y() << ',' << p.p.z() << ',' << p.before_n.x()
@@ -66,6 +66,8 @@ void gravity_files(const std::filesystem::path& d, const GravityResult& r) {
     idx.push_back(static_cast<double>(i + 1));
     nominal.push_back(p.residual_mean_n);
     identified.push_back(p.residual_identified_mean_n);
+    nominal_std.push_back(p.residual_std_n);
+    identified_std.push_back(p.residual_identified_std_n);
   }
   write_file_atomic((d / "gravity_points.csv").string(), csv.str());
   std::ostringstream trace;
@@ -75,10 +77,17 @@ void gravity_files(const std::filesystem::path& d, const GravityResult& r) {
   write_file_atomic((d / "fig10_response.csv").string(), trace.str());
   write_plot(d / "fig10_gravity_response.png", "Fig. 10: sensor force at (0.095, 0, 0.040) m",
              "time [s]", "Fz [N]", {series("Fz", r.fig10_t_s, r.fig10_fz_n, kRed)});
-  write_plot(d / "fig11_gravity_error.png", "Fig. 11: compensation residual at the Table I points",
-             "point", "|F| [N]",
-             {series("nominal point-mass model", idx, nominal, kRed),
-              series("identified on the device", idx, identified, kBlue)});
+  // Fig. 11 as the paper draws it: per Table I point, the mean residual with its standard
+  // deviation as an error bar, for both models
+  plot::BarChartDef fig11;
+  fig11.title = "Fig. 11: compensation residual at the Table I points";
+  fig11.x_label = "Table I point";
+  fig11.y_label = "|F| [N], mean and standard deviation";
+  plot::BarSeries nominal_bars{"nominal point-mass model", nominal, nominal_std, kRed};
+  plot::BarSeries identified_bars{"identified on the device", identified, identified_std, kBlue};
+  for (const double i : idx) fig11.groups.push_back(std::to_string(static_cast<int>(i)));
+  fig11.series = {nominal_bars, identified_bars};
+  plot::write_bar_chart_png((d / "fig11_gravity_error.png").string(), fig11);
 }
 
 void gravity_json(Json& j, const GravityResult& r) {
@@ -247,8 +256,9 @@ int run_experiment_command(const std::vector<std::string>& argv, const std::stri
   if (which != "gravity" && which != "static" && which != "tracking")
     throw UsageError(name + ": unknown experiment '" + which + "' (gravity, static or tracking)");
   const std::string out =
-      args.has("--out") ? prepare_out_dir(args, "", {"*.csv", "fig*.png", "summary.json"}).string()
-                        : "";
+      args.has("--out")
+          ? prepare_out_dir(args, "", {"*.csv", "fig*.png", "fig*.svg", "summary.json"}).string()
+          : "";
   const EvalOutcome o =
       run_experiment(which, args.text("--device", "sim"), out, args.has("--quick"));
   std::cout << (args.has("--json") ? o.json : o.text) << "\n";

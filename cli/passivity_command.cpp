@@ -24,6 +24,8 @@
 
 namespace hapto::cli {
 
+namespace plot = hapto::lab::plot;
+
 namespace {
 
 namespace pv = lab::passivity;
@@ -637,7 +639,8 @@ int run_passivity_command(const std::vector<std::string>& argv) {
     if (device && sweep) throw UsageError("passivity sweep: --device is not supported");
     const Setup s = parse_setup(a, !device);
     // the folder before the runs: new, empty, or --force (its earlier files replaced)
-    if (a.has("--out")) prepare_out_dir(a, "", {"*.png", "*.csv", "summary.json", "sweep.json"});
+    if (a.has("--out"))
+      prepare_out_dir(a, "", {"*.png", "*.svg", "*.csv", "summary.json", "sweep.json"});
     if (a.has("--scene")) return run_scene(a, s);
     if (device) return run_device(a, s);
     return sweep ? run_sweep(a, s) : run_one_dof(a, s);

@@ -16,6 +16,8 @@
 
 namespace hapto::cli {
 
+namespace plot = hapto::lab::plot;
+
 namespace {
 
 const plot::Rgb kJointColour[3] = {{200, 30, 30}, {30, 90, 200}, {20, 150, 60}};

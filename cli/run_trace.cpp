@@ -10,6 +10,8 @@
 
 namespace hapto::cli {
 
+namespace plot = hapto::lab::plot;
+
 void RunTrace::add(const engine::HapticState& s) {
   rows_.push_back({s.t, s.tool_W, s.proxy_W, s.force_W, s.tool_v_W, s.tau, s.in_contact});
 }

@@ -1,5 +1,8 @@
 # hapto::lab: the research bench beside the engine: the paper's evaluation experiments and
-# device report, the virtual-wall passivity bench, the touch probe, and the plots
+# device report, the virtual-wall passivity bench, the touch probe, and the plots (cairo:
+# PNG and SVG)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 hapto_library(lab
   src/eval_force.cpp
   src/eval_gravity.cpp
@@ -15,4 +18,5 @@ hapto_library(lab
   src/plot_map.cpp
   src/report.cpp
   src/touch_probe.cpp)
-target_link_libraries(hapto_lab PUBLIC hapto::engine hapto::device hapto::png)
+target_link_libraries(hapto_lab PUBLIC hapto::engine hapto::device hapto::png
+                                PRIVATE PkgConfig::CAIRO)

@@ -3,34 +3,104 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <stdexcept>
 
-#include "hapto/render/png_file.hpp"
+#include "plot_internal.hpp"
 
-namespace hapto::plot {
+namespace hapto::lab::plot {
 
 namespace {
 
 constexpr Rgb kWhite{255, 255, 255};
-constexpr Rgb kGrid{225, 225, 225};
-
-[[noreturn]] void bad(const std::string& what) {
-  throw std::invalid_argument("render_map: " + what);
-}
+constexpr const char* kWho = "render_map";
 
 double step_of(const std::vector<double>& v, const char* name) {
-  if (v.size() < 2) bad(std::string(name) + " needs at least two cells");
+  if (v.size() < 2) detail::bad(kWho, std::string(name) + " needs at least two cells");
   const double s = (v.back() - v.front()) / static_cast<double>(v.size() - 1);
-  if (!(s > 0.0) || !std::isfinite(s)) bad(std::string(name) + " must be ascending and finite");
+  if (!(s > 0.0) || !std::isfinite(s)) {
+    detail::bad(kWho, std::string(name) + " must be ascending and finite");
+  }
   for (std::size_t i = 1; i < v.size(); ++i) {
-    if (std::abs(v[i] - v[i - 1] - s) > 1e-6 * s) bad(std::string(name) + " must be evenly spaced");
+    if (std::abs(v[i] - v[i - 1] - s) > 1e-6 * s) {
+      detail::bad(kWho, std::string(name) + " must be evenly spaced");
+    }
   }
   return s;
 }
 
 std::uint8_t mix(double a, double b, double t) {
   return static_cast<std::uint8_t>(std::lround(a + (b - a) * t));
+}
+
+double value_limit(const MapDef& def) {
+  if (def.value_limit > 0.0) return def.value_limit;
+  double limit = 0.0;
+  for (const double v : def.value)
+    if (std::isfinite(v)) limit = std::max(limit, std::abs(v));
+  return limit > 0.0 ? limit : 1.0;
+}
+
+struct MapChart {
+  detail::Chart chart;
+  double dx = 1, dy = 1;
+};
+
+MapChart map_chart(const MapDef& def) {
+  MapChart m;
+  m.dx = step_of(def.x, "x");
+  m.dy = step_of(def.y, "y");
+  if (def.value.size() != def.x.size() * def.y.size()) {
+    detail::bad(kWho, "value has " + std::to_string(def.value.size()) + " cells, expected " +
+                          std::to_string(def.x.size() * def.y.size()));
+  }
+  detail::check_size(kWho, def.width, def.height, 0);
+  for (std::size_t i = 0; i < def.overlay.size(); ++i) {
+    const Series& s = def.overlay[i];
+    if (s.x.size() != s.y.size()) {
+      detail::bad(kWho, "overlay " + std::to_string(i) + " '" + s.label + "' has " +
+                            std::to_string(s.x.size()) + " x values but " +
+                            std::to_string(s.y.size()) + " y values");
+    }
+  }
+  detail::Chart& c = m.chart;
+  c.who = kWho;
+  c.title = def.title;
+  c.x_label = def.x_label;
+  c.y_label = def.y_label;
+  c.width = def.width;
+  c.height = def.height;
+  // the frame spans the cells exactly
+  c.x = {def.x.front() - 0.5 * m.dx, def.x.back() + 0.5 * m.dx};
+  c.y = {def.y.front() - 0.5 * m.dy, def.y.back() + 0.5 * m.dy};
+  for (const Series& s : def.overlay) c.legend.push_back({s.label, s.colour, s.dashed, false});
+  c.avoid = def.overlay;
+  c.translucent_grid = true;
+  return m;
+}
+
+detail::Painter cell_painter(const MapDef& def) {
+  return [&def](cairo_t* cr, const PlotFrame& f) {
+    const double limit = value_limit(def);
+    // cells edge to edge, without anti-aliased seams between them
+    cairo_set_antialias(cr, CAIRO_ANTIALIAS_NONE);
+    for (std::size_t iy = 0; iy < def.y.size(); ++iy) {
+      for (std::size_t ix = 0; ix < def.x.size(); ++ix) {
+        const double v = def.value[iy * def.x.size() + ix];
+        if (std::isnan(v)) continue;
+        const double hx = (f.x_max - f.x_min) / (2.0 * def.x.size());
+        const double hy = (f.y_max - f.y_min) / (2.0 * def.y.size());
+        const PixelPos a = f.to_pixel(def.x[ix] - hx, def.y[iy] + hy);
+        const PixelPos b = f.to_pixel(def.x[ix] + hx, def.y[iy] - hy);
+        cairo_rectangle(cr, a.x + 0.5, a.y + 0.5, b.x - a.x, b.y - a.y);
+        detail::set_colour(cr, diverging_colour(v, limit));
+        cairo_fill(cr);
+      }
+    }
+  };
+}
+
+detail::Painter overlay_painter(const MapDef& def) {
+  return [&def](cairo_t* cr, const PlotFrame& f) { detail::draw_series(cr, f, def.overlay); };
 }
 
 }  // namespace
@@ -44,63 +114,13 @@ Rgb diverging_colour(double v, double limit) {
 }
 
 Image render_map(const MapDef& def) {
-  const double dx = step_of(def.x, "x"), dy = step_of(def.y, "y");
-  if (def.value.size() != def.x.size() * def.y.size()) {
-    bad("value has " + std::to_string(def.value.size()) + " cells, expected " +
-        std::to_string(def.x.size() * def.y.size()));
-  }
-  double limit = def.value_limit;
-  if (!(limit > 0.0)) {
-    limit = 0.0;
-    for (const double v : def.value)
-      if (std::isfinite(v)) limit = std::max(limit, std::abs(v));
-    if (!(limit > 0.0)) limit = 1.0;
-  }
-  // the frame spans the cells: two unlabelled white corner points (painted over below)
-  PlotDef p;
-  p.title = def.title;
-  p.x_label = def.x_label;
-  p.y_label = def.y_label;
-  p.width = def.width;
-  p.height = def.height;
-  const double x0 = def.x.front() - 0.5 * dx, x1 = def.x.back() + 0.5 * dx;
-  const double y0 = def.y.front() - 0.5 * dy, y1 = def.y.back() + 0.5 * dy;
-  p.series.push_back(Series{"", {x0}, {y0}, kWhite, false});
-  p.series.push_back(Series{"", {x1}, {y1}, kWhite, false});
-  for (const Series& s : def.overlay) p.series.push_back(s);
-  const PlotFrame f = layout_plot(p);
-  Image img = render_line_plot(p);
-
-  // cells fill what is still background (white or grid) inside the frame, legend excepted
-  const Box& a = f.area;
-  for (int py = a.top + 1; py < a.bottom; ++py) {
-    for (int px = a.left + 1; px < a.right; ++px) {
-      if (f.legend.contains(px, py)) continue;
-      const std::size_t i = (static_cast<std::size_t>(py) * img.width + px) * 3;
-      const Rgb c{img.rgb[i], img.rgb[i + 1], img.rgb[i + 2]};
-      const bool grid = c == kGrid;
-      if (!(c == kWhite) && !grid) continue;
-      const double x = f.x_min + (px - a.left) * (f.x_max - f.x_min) / (a.right - a.left);
-      const double y = f.y_min + (a.bottom - py) * (f.y_max - f.y_min) / (a.bottom - a.top);
-      const long ix = std::lround(std::floor((x - x0) / dx)),
-                 iy = std::lround(std::floor((y - y0) / dy));
-      if (ix < 0 || iy < 0 || ix >= static_cast<long>(def.x.size()) ||
-          iy >= static_cast<long>(def.y.size()))
-        continue;
-      Rgb cell = diverging_colour(
-          def.value[static_cast<std::size_t>(iy) * def.x.size() + static_cast<std::size_t>(ix)],
-          limit);
-      if (grid) cell = Rgb{mix(cell.r, 0, 0.12), mix(cell.g, 0, 0.12), mix(cell.b, 0, 0.12)};
-      img.rgb[i] = cell.r;
-      img.rgb[i + 1] = cell.g;
-      img.rgb[i + 2] = cell.b;
-    }
-  }
-  return img;
+  const MapChart m = map_chart(def);
+  return detail::render(m.chart, detail::layout(m.chart), cell_painter(def), overlay_painter(def));
 }
 
 void write_map_png(const std::string& path, const MapDef& def) {
-  image::write_png(path, render_map(def));
+  const MapChart m = map_chart(def);
+  detail::write(path, m.chart, detail::layout(m.chart), cell_painter(def), overlay_painter(def));
 }
 
-}  // namespace hapto::plot
+}  // namespace hapto::lab::plot

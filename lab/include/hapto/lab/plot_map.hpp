@@ -2,14 +2,15 @@
 // plot_map.hpp: a heat map of cells (a K-B stability map) with line plots drawn over it.
 //
 // The frame, ticks, legend and overlay lines are those of render_line_plot (plot.hpp); the
-// cells fill the background of the plot area under them. Values map to a diverging
-// colour scale: blue below zero (stable: the oscillation decays), white at zero, red above.
+// cells fill the plot area under the grid, which darkens them slightly. Values map to a
+// diverging colour scale: blue below zero (stable: the oscillation decays), white at zero,
+// red above.
 #include <string>
 #include <vector>
 
 #include "hapto/lab/plot.hpp"
 
-namespace hapto::plot {
+namespace hapto::lab::plot {
 
 struct MapDef {
   std::string title, x_label, y_label;
@@ -26,6 +27,7 @@ Rgb diverging_colour(double v, double limit);
 // throws std::invalid_argument on bad input (sizes, fewer than two cells along an axis,
 // uneven spacing), and whatever render_line_plot throws
 Image render_map(const MapDef& def);
+// PNG at path and SVG beside it, as write_line_plot_png
 void write_map_png(const std::string& path, const MapDef& def);
 
-}  // namespace hapto::plot
+}  // namespace hapto::lab::plot
