@@ -118,8 +118,9 @@ int device_report(const std::vector<std::string>& argv) {
   std::vector<std::string> inputs;
   if (args.has("--model")) inputs.push_back(args.text("--model"));
   const std::string out =
-      args.has("--out") ? prepare_out_dir(args, "", {"trajectory.csv", "fig*.png"}, inputs).string()
-                        : "";
+      args.has("--out")
+          ? prepare_out_dir(args, "", {"trajectory.csv", "fig*.png", "fig*.svg"}, inputs).string()
+          : "";
   if (!out.empty()) write_device_report_files(out, model, rep);
   if (args.has("--json")) {
     Json j;

@@ -13,10 +13,12 @@
 #include "cli/args.hpp"
 #include "cli/json.hpp"
 #include "cli/report_files.hpp"
+#include "hapto/device/device_spec.hpp"
 #include "hapto/device/model/model_io.hpp"
 #include "hapto/engine/scene/scene_model.hpp"
 #include "hapto/lab/passivity_device.hpp"
 #include "hapto/lab/passivity_exact.hpp"
+#include "hapto/lab/passivity_ideal.hpp"
 #include "hapto/lab/passivity_search.hpp"
 #include "hapto/lab/passivity_sweep.hpp"
 #include "hapto/lab/plot.hpp"
@@ -56,7 +58,9 @@ std::vector<FlagSpec> flag_specs() {
       {"--pc", "", "passivity observer/controller on; also runs the 3x-Colgate wall demo"},
       {"--pc-max-damping", "A", "cap on the controller's damping [N s/m] (default 0.5 m/T)"},
       {"--pc-observer", "zoh|classic", "the observer's energy sum (default zoh)"},
-      {"--device", "NAME", "the simulated delta instead: sim or sim:MODEL.yaml"},
+      {"--device", "NAME",
+       "a simulated device instead: sim or sim:MODEL.yaml (the delta), or ideal (a point mass "
+       "of --mass and --damping, default 0.1 kg and 1 N s/m)"},
       {"--scene", "FILE",
        "the scene's walls on its device: is each wall's K below the largest stable K?"},
       {"--axis", "x|y|z|all", "device: the wall normal through the workspace centre (default x)"},
@@ -368,23 +372,88 @@ int run_one_dof(const Args& a, const Setup& s) {
 // ---- the simulated delta
 
 device::DeviceModel device_model(const std::string& name) {
-  if (name == "sim") return device::default_device_model();
-  if (name.rfind("sim:", 0) == 0) return device::load_device_model(name.substr(4));
-  throw UsageError("--device: the bench needs a simulated device (sim or sim:MODEL.yaml), got '" +
-                   name + "'");
+  const device::DeviceSpec spec = device::parse_device_spec(name, "--device");
+  if (spec.kind != device::DeviceKind::sim) {
+    throw UsageError(
+        "--device: the bench needs a simulated device (sim, sim:MODEL.yaml or ideal), got '" +
+        name + "'");
+  }
+  return device::device_model_of(spec);
+}
+
+std::vector<int> bench_axes(const Args& a) {
+  const std::string axis = a.text("--axis", "x");
+  if (axis == "all") return {0, 1, 2};
+  if (axis == "x" || axis == "y" || axis == "z") return {axis[0] - 'x'};
+  throw UsageError("--axis: expected x, y, z or all, got '" + axis + "'");
+}
+
+// the bench on the ideal device: the haptic loop against the exact boundary of the
+// sampled 1-DOF plant it is
+int run_ideal_device(const Args& a, const Setup& s) {
+  if (a.has("--without")) throw UsageError("--without: the ideal device has no such parts");
+  pv::IdealAxisDef def;
+  def.rate_hz = 1.0 / s.render.period_s;
+  def.wall_damping_n_s_per_m = s.render.damping_n_s_per_m;
+  def.preload_n = a.number("--preload", def.preload_n, 1e-3, 1e3);
+  def.duration_s = a.has("--duration") ? s.run.duration_s : def.duration_s;
+  if (a.has("--mass")) def.device.mass_kg = s.plant.mass_kg;
+  if (a.has("--damping")) def.device.damping_n_s_per_m = s.plant.damping_n_s_per_m;
+  const std::vector<int> axes = bench_axes(a);
+  std::vector<pv::IdealAxisResult> res(axes.size());
+  for (std::size_t i = 0; i < axes.size(); ++i) {
+    pv::IdealAxisDef d = def;
+    d.axis = axes[i];
+    res[i] = pv::find_ideal_k_stable(d);
+  }
+  std::size_t w = 0;
+  for (std::size_t i = 0; i < res.size(); ++i)
+    if (res[i].k_stable_max_n_per_m < res[w].k_stable_max_n_per_m) w = i;
+  Json j;
+  j.begin_object();
+  j.value("k_stable_max_n_per_m", res[w].k_stable_max_n_per_m);
+  j.value("colgate_bound_n_per_m", res[w].colgate_n_per_m);
+  j.value("gil_bound_n_per_m", res[w].gil_n_per_m);
+  j.value("exact_linear_k_crit_n_per_m", res[w].exact_n_per_m);
+  j.value("measured_vs_exact", res[w].k_stable_max_n_per_m / res[w].exact_n_per_m - 1.0);
+  j.value("device", "ideal").value("weakest_axis", std::string(1, char('x' + res[w].axis)));
+  j.value("mass_kg", def.device.mass_kg).value("damping_n_s_per_m", def.device.damping_n_s_per_m);
+  j.value("preload_n", def.preload_n).value("duration_s", def.duration_s);
+  j.begin_array("axes");
+  for (const pv::IdealAxisResult& r : res) {
+    j.begin_object();
+    j.value("axis", std::string(1, char('x' + r.axis)));
+    j.value("k_stable_max_n_per_m", r.k_stable_max_n_per_m);
+    j.value("exact_linear_k_crit_n_per_m", r.exact_n_per_m);
+    j.value("runs", r.runs);
+    j.end_object();
+  }
+  j.end_array();
+  j.end_object();
+  if (a.has("--out")) {
+    const std::filesystem::path d = prepare(a.text("--out"));
+    write_file_atomic((d / "summary.json").string(), j.str() + "\n");
+  }
+  if (a.has("--json")) {
+    std::cout << j.str() << "\n";
+    return 0;
+  }
+  for (const pv::IdealAxisResult& r : res) {
+    std::printf(
+        "ideal device, axis %c: largest stable K through the haptic loop %.0f N/m; exact "
+        "boundary of the sampled plant %.0f N/m (%+.1f %%); Colgate 2b/T %.0f N/m\n",
+        'x' + r.axis, r.k_stable_max_n_per_m, r.exact_n_per_m,
+        100.0 * (r.k_stable_max_n_per_m / r.exact_n_per_m - 1.0), r.colgate_n_per_m);
+  }
+  return 0;
 }
 
 int run_device(const Args& a, const Setup& s) {
-  const device::DeviceModel model = device_model(a.text("--device"));
-  const std::string axis = a.text("--axis", "x");
-  std::vector<int> axes;
-  if (axis == "all") {
-    axes = {0, 1, 2};
-  } else if (axis == "x" || axis == "y" || axis == "z") {
-    axes = {axis[0] - 'x'};
-  } else {
-    throw UsageError("--axis: expected x, y, z or all, got '" + axis + "'");
+  if (device::parse_device_spec(a.text("--device"), "--device").kind == device::DeviceKind::ideal) {
+    return run_ideal_device(a, s);
   }
+  const device::DeviceModel model = device_model(a.text("--device"));
+  const std::vector<int> axes = bench_axes(a);
   pv::DeviceAxisDef def;
   def.rate_hz = 1.0 / s.render.period_s;
   def.wall_damping_n_s_per_m = s.render.damping_n_s_per_m;

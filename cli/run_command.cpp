@@ -20,8 +20,9 @@
 #include "cli/run_health.hpp"
 #include "cli/run_trace.hpp"
 #include "hapto/core/clock.hpp"
-#include "hapto/device/model/model_io.hpp"
-#include "hapto/device/sim/sim_device.hpp"
+#include "hapto/device/device_spec.hpp"
+#include "hapto/device/kinematic_device.hpp"
+#include "hapto/device/sim/ideal_device.hpp"
 #include "hapto/engine/runtime/engine.hpp"
 #include "hapto/engine/scene/scene_device.hpp"
 #include "hapto/view/scene_frames.hpp"
@@ -57,17 +58,15 @@ struct SignalGuard {
 };
 
 // what the run writes into --out (frames/ is a folder)
-const std::vector<std::string> kRunOutputs = {"summary.json", "trace.csv", "force.png",
-                                              "position.png", "frames"};
+const std::vector<std::string> kRunOutputs = {"summary.json", "trace.csv",    "force.png",
+                                              "force.svg",    "position.png", "position.svg",
+                                              "frames"};
 
 // the files a run reads: the scene and its assets, the device model, the serial port
 std::vector<std::string> run_inputs(const engine::SceneModel& scene, bool have_scene,
-                                    const std::string& device_name) {
+                                    const device::DeviceSpec& device) {
   std::vector<std::string> in = scene_inputs(scene, have_scene);
-  for (const char* kind : {"sim:", "serial:"}) {
-    const std::string k(kind);
-    if (device_name.rfind(k, 0) == 0) in.push_back(device_name.substr(k.size()));
-  }
+  if (!device.file.empty()) in.push_back(device.file);
   return in;
 }
 
@@ -106,14 +105,25 @@ void progress(double done, double total) {
   std::fflush(stderr);
 }
 
-std::unique_ptr<device::Device> make_device(const engine::SceneModel& scene,
-                                            const std::string& name, bool realtime) {
-  if (name == "sim" || name.rfind("sim:", 0) == 0) {
-    device::DeviceModel model =
-        name == "sim" ? device::default_device_model() : device::load_device_model(name.substr(4));
-    return engine::open_scene_sim_device(scene, std::move(model), !realtime);
+// the device of the run, opened once: a simulated one held by the scene's scripted hand
+// (the delta of a model, or the ideal point mass), or a real one
+std::unique_ptr<device::HapticDevice> open_run_device(const engine::SceneModel& scene,
+                                                      const device::DeviceSpec& spec, bool realtime,
+                                                      const engine::HapticLoopDef& loop) {
+  switch (spec.kind) {
+    case device::DeviceKind::sim:
+      return std::make_unique<device::KinematicDevice>(
+          engine::open_scene_sim_device(scene, device::device_model_of(spec), !realtime),
+          engine::kinematic_def_of(loop));
+    case device::DeviceKind::ideal: {
+      device::IdealDeviceDef def;
+      def.virtual_time = !realtime;
+      return engine::open_scene_ideal_device(scene, def);
+    }
+    case device::DeviceKind::serial:
+      break;
   }
-  auto dev = device::open_device(name);
+  auto dev = device::make_haptic_device(spec, engine::kinematic_def_of(loop));
   dev->open();
   return dev;
 }
@@ -121,18 +131,19 @@ std::unique_ptr<device::Device> make_device(const engine::SceneModel& scene,
 }  // namespace
 
 int run_run_command(const std::vector<std::string>& argv) {
-  Args args("run", argv,
-            {{"--duration", "S", "seconds to run (default: the scene's; a real device: until ^C)"},
-             {"--device", "NAME", "sim, sim:MODEL.yaml or serial:PATH (default: the scene's)"},
-             {"--realtime", "", "run on the wall clock, two threads (a real device always does)"},
-             {"--virtual-time", "", "run the simulated device on virtual time (the default)"},
-             {"--out", "DIR", "output folder (default hapto-out/run)"},
-             {"--record", "FILE", "record the run for replay (hapto replay)"},
-             {"--size", "WxH", "frame size (default 640x480)"},
-             {"--no-frames", "", "run without rendering"},
-             kForceFlag,
-             {"--json", "", "print the summary as one JSON object on stdout"}},
-            1);
+  Args args(
+      "run", argv,
+      {{"--duration", "S", "seconds to run (default: the scene's; a real device: until ^C)"},
+       {"--device", "NAME", "sim, sim:MODEL.yaml, ideal or serial:PATH (default: the scene's)"},
+       {"--realtime", "", "run on the wall clock, two threads (a real device always does)"},
+       {"--virtual-time", "", "run the simulated device on virtual time (the default)"},
+       {"--out", "DIR", "output folder (default hapto-out/run)"},
+       {"--record", "FILE", "record the run for replay (hapto replay)"},
+       {"--size", "WxH", "frame size (default 640x480)"},
+       {"--no-frames", "", "run without rendering"},
+       kForceFlag,
+       {"--json", "", "print the summary as one JSON object on stdout"}},
+      1);
   if (args.help()) {
     std::cout << args.usage(
         "hapto run [SCENE]: the scene on the dual-rate engine: the haptic loop at its rate\n"
@@ -148,7 +159,12 @@ int run_run_command(const std::vector<std::string>& argv) {
                  : engine::compile_scene(engine::parse_scene_text(
                        embedded_default_scene_yaml(), "scenes/default.yaml (embedded)"));
   const std::string device_name = args.text("--device", scene.def.device);
-  const bool simulated = device_name == "sim" || device_name.rfind("sim:", 0) == 0;
+  const device::DeviceSpec device_spec =
+      args.has("--device") ? device::parse_device_spec(device_name, "--device")
+                           : device::parse_device_spec(
+                                 device_name, scene.def.device_at.file, scene.def.device_at.line,
+                                 scene.def.device_at.column, scene.def.device_at.field);
+  const bool simulated = device_spec.simulated();
   if (args.has("--realtime") && args.has("--virtual-time")) {
     throw UsageError("--realtime and --virtual-time: choose one");
   }
@@ -167,14 +183,14 @@ int run_run_command(const std::vector<std::string>& argv) {
   args.frame_size(width, height);
   // the outputs: none replaces an input or another output (the default folder is reused)
   const std::string out = args.text("--out", "hapto-out/run");
-  const std::vector<std::string> inputs = run_inputs(scene, have_scene, device_name);
+  const std::vector<std::string> inputs = run_inputs(scene, have_scene, device_spec);
   if (args.has("--record")) check_record_path(args.text("--record"), out, inputs);
-  auto device = make_device(scene, device_name, realtime);
+  engine::EngineDef def = engine::engine_def_for(scene);
+  if (args.has("--no-frames")) def.frame_rate_hz = 0.0;
+  auto device = open_run_device(scene, device_spec, realtime, def.haptic);
   prepare_out_dir(args, "hapto-out/run", kRunOutputs, inputs);
 
   // the engine, its frames and its trace
-  engine::EngineDef def = engine::engine_def_for(scene);
-  if (args.has("--no-frames")) def.frame_rate_hz = 0.0;
   engine::Engine engine(scene, *device, def);
   if (args.has("--record")) {
     try {

@@ -9,6 +9,7 @@ hapto_library(lab
   src/eval_rig.cpp
   src/passivity_device.cpp
   src/passivity_exact.cpp
+  src/passivity_ideal.cpp
   src/passivity_model.cpp
   src/passivity_motion.cpp
   src/passivity_search.cpp

@@ -35,18 +35,22 @@ hapto_test(lab_tests hapto::lab
   lab/touch_test.cpp
   lab/plot_test.cpp)
 # the virtual-wall passivity bench (its own program: its sweeps run long)
-hapto_test(passivity_tests hapto::lab lab/passivity_test.cpp)
+hapto_test(passivity_tests hapto::lab lab/passivity_test.cpp lab/passivity_ideal_test.cpp)
 
 hapto_test(cli_tests hapto_cli
   cli/cli_test.cpp
   cli/command_names_test.cpp
   cli/device_faults_test.cpp
   cli/flags_test.cpp
+  cli/ideal_device_test.cpp
   cli/input_files_test.cpp
   cli/outputs_test.cpp
   cli/run_test.cpp
   cli/scene_check_test.cpp)
 add_dependencies(cli_tests hapto)
+# (the output tests parse what hapto writes with nlohmann-json)
+find_package(nlohmann_json 3 REQUIRED)
+target_link_libraries(cli_tests PRIVATE nlohmann_json::nlohmann_json)
 if(TARGET hapto-emulator)  # InputFiles.* runs it too
   add_dependencies(cli_tests hapto-emulator)
 endif()

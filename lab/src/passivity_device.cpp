@@ -108,6 +108,38 @@ RenderDef device_render_1dof(const DeviceAxisDef& def) {
   return r;
 }
 
+DeviceRun watch_contact_run(engine::HapticLoop& loop,
+                            const std::function<double()>& velocity_along_axis,
+                            const Eigen::Vector3d& c, const Eigen::Vector3d& n, double T,
+                            double duration_s, double v_ref, double floor, double K) {
+  DeviceRun out;
+  out.k_n_per_m = K;
+  EnvelopeTracker env;
+  const long steps = std::lround(duration_s / T);
+  long k = 0;
+  for (; k < steps; ++k) {
+    loop.tick();
+    const double vn = velocity_along_axis();
+    const double av = std::abs(vn);
+    env.add(static_cast<double>(k) * T, vn);
+    out.min_observed_energy_j =
+        std::min(out.min_observed_energy_j, loop.state().passivity_energy_j);
+    if ((loop.state().tool_W - c).dot(n) >= 0.0) out.contact_lost = true;
+    if (!std::isfinite(vn) || av > 1e3 * v_ref || loop.counters().watchdog_events > 0) {
+      out.diverged = true;
+      break;
+    }
+    if (out.contact_lost) break;
+    loop.device().advance(T);
+  }
+  out.growth_per_s = envelope_growth(env.t, env.a, static_cast<double>(k) * T, floor, out.peaks);
+  if ((out.diverged || out.contact_lost) && !(out.growth_per_s > 0.0))
+    out.growth_per_s = std::numeric_limits<double>::infinity();
+  out.counters = loop.counters();
+  out.stable = !out.diverged && !out.contact_lost && !(out.growth_per_s > 0.0);
+  return out;
+}
+
 DeviceRun run_device_axis(const device::DeviceModel& model, const DeviceAxisDef& def, double K) {
   check(def);
   if (!(K > 0.0) || !std::isfinite(K))
@@ -162,35 +194,12 @@ DeviceRun run_device_axis(const device::DeviceModel& model, const DeviceAxisDef&
       sd.quantize_encoders ? count * J_c.row(def.axis).cwiseAbs().maxCoeff() : 0.0;
   const double floor = std::max(3.0 * quantum * omega, 1e-8 * v_ref);
 
-  DeviceRun out;
-  out.k_n_per_m = K;
-  EnvelopeTracker env;
-  const long steps = std::lround(def.duration_s / T);
-  long k = 0;
-  for (; k < steps; ++k) {
-    loop.tick();
+  const auto velocity_along_axis = [&] {
     // the plant's true velocity along the axis
     const device::SimPlant& pl = dev.plant();
-    const Eigen::Vector3d p = pl.position();
-    const double vn = (device::jacobian(model.geometry, pl.alpha(), p) * pl.alpha_dot()).dot(n);
-    const double av = std::abs(vn);
-    env.add(static_cast<double>(k) * T, vn);
-    out.min_observed_energy_j =
-        std::min(out.min_observed_energy_j, loop.state().passivity_energy_j);
-    if ((loop.state().tool_W - c).dot(n) >= 0.0) out.contact_lost = true;
-    if (!std::isfinite(vn) || av > 1e3 * v_ref || loop.counters().watchdog_events > 0) {
-      out.diverged = true;
-      break;
-    }
-    if (out.contact_lost) break;
-    dev.advance(T);
-  }
-  out.growth_per_s = envelope_growth(env.t, env.a, static_cast<double>(k) * T, floor, out.peaks);
-  if ((out.diverged || out.contact_lost) && !(out.growth_per_s > 0.0))
-    out.growth_per_s = std::numeric_limits<double>::infinity();
-  out.counters = loop.counters();
-  out.stable = !out.diverged && !out.contact_lost && !(out.growth_per_s > 0.0);
-  return out;
+    return (device::jacobian(model.geometry, pl.alpha(), pl.position()) * pl.alpha_dot()).dot(n);
+  };
+  return watch_contact_run(loop, velocity_along_axis, c, n, T, def.duration_s, v_ref, floor, K);
 }
 
 namespace {

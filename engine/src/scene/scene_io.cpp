@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "hapto/core/yaml_reader.hpp"
+#include "hapto/device/device_spec.hpp"
 #include "hapto/engine/scene/scene_def.hpp"
 
 namespace hapto::engine {
@@ -29,16 +30,11 @@ SourceLocation where(const MapReader& m, const std::string& key) {
   return at;
 }
 
-// sim, sim:MODEL.yaml or serial:PATH, as hapto::device::open_device takes them
+// a device name device::parse_device_spec takes (sim, sim:MODEL.yaml, ideal, serial:PATH)
 void check_device_name(const MapReader& d, const std::string& name) {
-  const std::string kind = name.substr(0, name.find(':'));
-  if (kind != "sim" && kind != "serial") {
-    d.fail("name", "unknown device '" + name + "' (expected sim, sim:MODEL.yaml or serial:PATH)");
-  }
-  if (name == "sim:" || (kind == "serial" && name.size() <= 7)) {
-    d.fail("name", kind == "serial" ? "serial needs a path: serial:/dev/ttyACM0"
-                                    : "sim: needs a model file: sim:MODEL.yaml");
-  }
+  int line = 0, column = 0;
+  d.locate("name", line, column);
+  device::parse_device_spec(name, d.file(), line, column, d.path() + ".name");
 }
 
 // `color` (linear RGB in [0, 1]) of a display or a light map into color. The old spelling

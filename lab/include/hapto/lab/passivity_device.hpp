@@ -17,6 +17,8 @@
 
 #include <Eigen/Core>
 
+#include <functional>
+
 #include "hapto/device/model/model.hpp"
 #include "hapto/device/sim/sim_device.hpp"
 #include "hapto/engine/haptics/haptic_loop.hpp"
@@ -69,6 +71,15 @@ struct DeviceRun {
   engine::LoopCounters counters;
 };
 DeviceRun run_device_axis(const device::DeviceModel& model, const DeviceAxisDef& def, double K);
+
+// one contact run of `loop` (already in contact along n through c, at period T): tick and
+// advance until duration_s, a divergence (non-finite, 1000 v_ref, a watchdog event) or lost
+// contact, tracking the envelope of the true velocity along the axis (peaks below floor
+// are noise)
+DeviceRun watch_contact_run(engine::HapticLoop& loop,
+                            const std::function<double()>& velocity_along_axis,
+                            const Eigen::Vector3d& c, const Eigen::Vector3d& n, double T,
+                            double duration_s, double v_ref, double floor, double K);
 
 struct DeviceAxisResult {
   int axis = 0;
