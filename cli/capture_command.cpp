@@ -1,20 +1,20 @@
 // capture_command.cpp: run a scene in virtual time and write its frames as PNG files.
 #include "cli/capture_command.hpp"
 
-#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <optional>
+#include <vector>
 
 #include "cli/args.hpp"
 #include "cli/json.hpp"
 #include "cli/report_files.hpp"
-#include "hapto/render/egl_context.hpp"
-#include "hapto/render/frame_capture.hpp"
-#include "hapto/render/frame_writer.hpp"
-#include "hapto/render/renderer.hpp"
+#include "hapto/core/yaml_reader.hpp"
+#include "hapto/engine/runtime/engine.hpp"
+#include "hapto/engine/scene/scene_device.hpp"
 #include "hapto/render/video.hpp"
-#include "hapto/view/scene_run.hpp"
+#include "hapto/view/scene_frames.hpp"
 
 namespace hapto::cli {
 
@@ -28,6 +28,30 @@ int camera_of(const render::RenderModel& model, const std::string& name) {
     names += (i > 0 ? ", '" : "'") + model.cameras()[i].name + "'";
   }
   throw UsageError("--camera: the scene has no camera '" + name + "' (it has " + names + ")");
+}
+
+// where the dynamic bodies started, to tell how far they went
+struct BodyTravel {
+  std::vector<Eigen::Vector3d> start;
+  double max_travel_m(const engine::Engine& engine) const {
+    double most = 0.0;
+    const engine::PhysicsWorld* physics = engine.physics();
+    for (std::size_t b = 0; physics && b < start.size(); ++b) {
+      const Eigen::Vector3d p = physics->pose(static_cast<int>(b)).X_WB.translation();
+      most = std::max(most, (p - start[b]).norm());
+    }
+    return most;
+  }
+};
+
+BodyTravel watch_bodies(const engine::Engine& engine) {
+  BodyTravel t;
+  if (const engine::PhysicsWorld* physics = engine.physics()) {
+    for (std::size_t b = 0; b < physics->bodies().size(); ++b) {
+      t.start.push_back(physics->pose(static_cast<int>(b)).X_WB.translation());
+    }
+  }
+  return t;
 }
 
 }  // namespace
@@ -44,9 +68,9 @@ int run_capture_command(const std::vector<std::string>& argv) {
             1);
   if (args.help()) {
     std::cout << args.usage(
-        "hapto capture SCENE: runs the scene headless on the simulated device with its\n"
-        "scripted hand, in virtual time, and writes numbered PNG frames (an MP4 too when\n"
-        "ffmpeg is on the PATH).");
+        "hapto capture SCENE: runs the scene headless on the dual-rate engine as `hapto run`\n"
+        "does (the simulated device with its scripted hand, Bullet physics, virtual time)\n"
+        "and writes numbered PNG frames (an MP4 too when ffmpeg is on the PATH).");
     return 0;
   }
   if (args.positional().empty()) throw UsageError("capture: which scene? (hapto capture SCENE)");
@@ -54,40 +78,36 @@ int run_capture_command(const std::vector<std::string>& argv) {
   int width = 640, height = 480;
   args.frame_size(width, height);
 
-  // the scene and its run
+  // the scene on the engine in virtual time, physics on, as `hapto run` runs it
   const engine::SceneModel scene = engine::load_scene(args.positional()[0]);
   const double fps = args.number("--fps", scene.def.run.frame_rate_hz, 1.0, 1000.0);
-  view::SceneRun run(scene);
-  const render::RenderModel model(view::render_model_for(scene));
-  const int camera = args.has("--camera") ? camera_of(model, args.text("--camera")) : 0;
+  std::optional<device::DeviceModel> device_model =
+      engine::simulated_device_model(scene.def.device);
+  if (!device_model) {
+    const engine::SourceLocation& at = scene.def.device_at;
+    throw InputError(at.file, at.line, at.column, at.field,
+                     "a headless run needs the simulated device, not '" + scene.def.device + "'");
+  }
+  engine::EngineDef def = engine::engine_def_for(scene);
+  def.frame_rate_hz = fps;
+  const auto device = engine::open_scene_sim_device(scene, std::move(*device_model));
+  engine::Engine engine(scene, *device, def);
+
+  // the frame sink: render, read back (PBOs), encode PNGs on a writer thread
+  view::SceneFramesDef fd;
+  fd.width = width;
+  fd.height = height;
+  view::SceneFrames sink(scene, fd);
+  if (args.has("--camera")) sink.set_camera(camera_of(*sink.model(), args.text("--camera")));
   const std::string out = prepare_out_dir(args, "hapto-out/capture", {"frame_*.png", "frames.mp4"},
                                           scene_inputs(scene, true))
                               .string();
-
-  // EGL, the renderer, readback through PBOs, PNG encoding on its own thread
-  render::EglContext context;
-  render::RendererDef rd;
-  rd.width = width;
-  rd.height = height;
-  render::Renderer renderer(context, model, rd);
-  render::FrameCapture capture(context, width, height);
-  render::FrameWriterDef wd;
-  wd.folder = out;
-  render::FrameWriter writer(wd);
-
-  double render_s = 0.0;
-  for (long long f = 0; f < frames; ++f) {
-    run.advance(1.0 / fps);
-    const auto t0 = std::chrono::steady_clock::now();
-    renderer.render(run.snapshot(camera));
-    if (auto img = capture.push(renderer.target())) writer.push(std::move(*img));
-    render_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  }
-  const auto t0 = std::chrono::steady_clock::now();
-  while (auto img = capture.pop()) writer.push(std::move(*img));
-  render_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  writer.finish();
-  if (writer.error()) throw std::runtime_error(*writer.error());
+  sink.set_folder(out);
+  engine.set_frame_sink([&sink](const engine::FrameInput& in) { sink.frame(in); });
+  const BodyTravel travel = watch_bodies(engine);
+  engine.run_for((static_cast<double>(frames) - 0.5) / fps);  // frames at 0, 1/fps, ...
+  sink.finish();
+  if (sink.error()) throw std::runtime_error(*sink.error());
 
   // an MP4 when ffmpeg is there (optional)
   std::string mp4;
@@ -103,24 +123,33 @@ int run_capture_command(const std::vector<std::string>& argv) {
       std::fprintf(stderr, "capture: no MP4: %s\n", e.what());
     }
   }
-  const double measured_fps = render_s > 0.0 ? static_cast<double>(frames) / render_s : 0.0;
+  const double measured_fps =
+      sink.render_seconds() > 0.0 ? static_cast<double>(frames) / sink.render_seconds() : 0.0;
+  const double body_travel_m = travel.max_travel_m(engine);
   if (args.has("--json")) {
     Json j;
     j.begin_object();
-    j.value("frames_written", writer.frames_written());
+    j.value("frames_written", sink.frames_written());
     j.value("fps", measured_fps);
     j.value("width", width);
     j.value("height", height);
-    j.value("renderer", context.info().gl_renderer);
+    j.value("renderer", sink.renderer_name());
     j.value("out_dir", out);
     if (!mp4.empty()) j.value("mp4", mp4);
-    j.value("contact_ticks_at_end", run.loop().state().in_contact);
+    j.value("contact_ticks_at_end", engine.haptic().state().in_contact);
+    j.value("physics_steps", static_cast<long long>(engine.counters().physics_steps));
+    j.value("dynamic_bodies",
+            static_cast<long long>(engine.physics() ? engine.physics()->bodies().size() : 0));
+    j.value("max_body_travel_m", body_travel_m);
     j.end_object();
     std::cout << j.str() << "\n";
   } else {
-    std::printf("%d frames %dx%d to %s, %.1f fps render + readback on %s\n",
-                writer.frames_written(), width, height, out.c_str(), measured_fps,
-                context.info().gl_renderer.c_str());
+    std::printf(
+        "%d frames %dx%d to %s, %.1f fps render + readback on %s; %llu physics steps, "
+        "bodies moved up to %.3f m\n",
+        sink.frames_written(), width, height, out.c_str(), measured_fps,
+        sink.renderer_name().c_str(),
+        static_cast<unsigned long long>(engine.counters().physics_steps), body_travel_m);
   }
   return 0;
 }

@@ -26,7 +26,7 @@
 #include "hapto/engine/runtime/engine.hpp"
 #include "hapto/engine/scene/scene_device.hpp"
 #include "hapto/view/scene_frames.hpp"
-#include "hapto/view/scene_run.hpp"
+#include "hapto/view/scene_render.hpp"
 
 namespace hapto::cli {
 

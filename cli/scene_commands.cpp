@@ -8,7 +8,7 @@
 #include "cli/json.hpp"
 #include "hapto/core/yaml_reader.hpp"
 #include "hapto/engine/scene/scene_model.hpp"
-#include "hapto/view/scene_run.hpp"
+#include "hapto/view/scene_render.hpp"
 
 namespace hapto::cli {
 

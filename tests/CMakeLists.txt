@@ -38,6 +38,7 @@ hapto_test(lab_tests hapto::lab
 hapto_test(passivity_tests hapto::lab lab/passivity_test.cpp lab/passivity_ideal_test.cpp)
 
 hapto_test(cli_tests hapto_cli
+  cli/capture_physics_test.cpp
   cli/cli_test.cpp
   cli/command_names_test.cpp
   cli/device_faults_test.cpp

@@ -5,6 +5,6 @@ find_package(assimp REQUIRED)
 hapto_library(view
   src/display_import.cpp
   src/scene_frames.cpp
-  src/scene_run.cpp)
+  src/scene_render.cpp)
 target_link_libraries(hapto_view PUBLIC hapto::engine hapto::render
                                  PRIVATE meshoptimizer::meshoptimizer assimp::assimp)

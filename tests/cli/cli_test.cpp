@@ -20,7 +20,7 @@
 #include "hapto/render/frame_capture.hpp"
 #include "hapto/render/png_file.hpp"
 #include "hapto/render/renderer.hpp"
-#include "hapto/view/scene_run.hpp"
+#include "hapto/view/scene_render.hpp"
 
 namespace {
 

@@ -1,15 +1,40 @@
 // scene_frames.cpp: snapshots of the engine's state, rendered off-screen.
 #include "hapto/view/scene_frames.hpp"
 
+#include <chrono>
 #include <filesystem>
 
 #include "hapto/render/egl_context.hpp"
 #include "hapto/render/frame_capture.hpp"
 #include "hapto/render/frame_writer.hpp"
 #include "hapto/render/renderer.hpp"
-#include "hapto/view/scene_run.hpp"
+#include "hapto/view/scene_render.hpp"
 
 namespace hapto::view {
+
+render::RenderSnapshot snapshot_of(const engine::FrameInput& in, const engine::SceneModel& scene,
+                                   const std::vector<int>& scene_object_of, int camera) {
+  render::RenderSnapshot s;
+  s.tool_position = in.haptic.tool_W;
+  s.proxy_position = in.haptic.proxy_W;
+  s.force = in.haptic.force_W;
+  if (in.haptic.in_contact) s.contacts.push_back(in.haptic.proxy_W);
+  s.camera = camera;
+  if (in.poses && in.physics) {
+    // bodies where the physics thread last put them
+    s.object_poses.reserve(scene_object_of.size());
+    const auto& bodies = in.physics->bodies();
+    for (int o : scene_object_of) {
+      Eigen::Isometry3d X = scene.def.objects[static_cast<std::size_t>(o)].X_WO;
+      for (std::size_t b = 0; b < bodies.size() && b < static_cast<std::size_t>(in.poses->count);
+           ++b) {
+        if (bodies[b].scene_object == o) X = in.poses->body[b].X_WB * bodies[b].X_BO;
+      }
+      s.object_poses.push_back(X);
+    }
+  }
+  return s;
+}
 
 struct SceneFrames::Gl {
   render::EglContext context;
@@ -47,27 +72,10 @@ void SceneFrames::frame(const engine::FrameInput& in) {
       gl_ = std::make_unique<Gl>(*model_, def_, rd, wd);
       renderer_ = gl_->context.info().gl_renderer;
     }
-    // the snapshot: bodies where the physics thread last put them
-    render::RenderSnapshot s;
-    s.tool_position = in.haptic.tool_W;
-    s.proxy_position = in.haptic.proxy_W;
-    s.force = in.haptic.force_W;
-    if (in.haptic.in_contact) s.contacts.push_back(in.haptic.proxy_W);
-    s.camera = def_.camera;
-    if (in.poses && in.physics) {
-      s.object_poses.reserve(scene_object_of_.size());
-      for (int o : scene_object_of_) {
-        Eigen::Isometry3d X = scene_.def.objects[static_cast<std::size_t>(o)].X_WO;
-        const auto& bodies = in.physics->bodies();
-        for (std::size_t b = 0; b < bodies.size() && b < static_cast<std::size_t>(in.poses->count);
-             ++b) {
-          if (bodies[b].scene_object == o) X = in.poses->body[b].X_WB * bodies[b].X_BO;
-        }
-        s.object_poses.push_back(X);
-      }
-    }
-    gl_->renderer.render(s);
+    const auto t0 = std::chrono::steady_clock::now();
+    gl_->renderer.render(snapshot_of(in, scene_, scene_object_of_, def_.camera));
     if (auto img = gl_->capture.push(gl_->renderer.target())) gl_->writer.push(std::move(*img));
+    render_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   } catch (const std::exception& e) {
     error_ = std::string("frames stopped: ") + e.what();
     gl_.reset();
@@ -79,7 +87,9 @@ void SceneFrames::finish() {
   finished_ = true;
   if (!gl_) return;
   try {
+    const auto t0 = std::chrono::steady_clock::now();
     while (auto img = gl_->capture.pop()) gl_->writer.push(std::move(*img));
+    render_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     gl_->writer.finish();
     written_ = gl_->writer.frames_written();
     if (auto e = gl_->writer.error()) error_ = *e;

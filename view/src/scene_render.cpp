@@ -1,7 +1,5 @@
-// scene_run.cpp: scene -> render model; the virtual-time run with the scripted hand.
-#include "hapto/view/scene_run.hpp"
-
-#include "hapto/engine/scene/scene_device.hpp"
+// scene_render.cpp: a compiled scene as the renderer draws it, and decimated display copies.
+#include "hapto/view/scene_render.hpp"
 
 #include <optional>
 
@@ -206,40 +204,6 @@ render::RenderModelDef render_model_for(const engine::SceneModel& scene,
   }
   def.background = colour(s.background);
   return def;
-}
-
-SceneRun::SceneRun(const engine::SceneModel& scene) : scene_(scene) {
-  std::optional<device::DeviceModel> model = engine::simulated_device_model(scene.def.device);
-  if (!model) {
-    const engine::SourceLocation& at = scene.def.device_at;
-    throw InputError(at.file, at.line, at.column, at.field,
-                     "a headless run needs the simulated device, not '" + scene.def.device + "'");
-  }
-  device_ = engine::open_scene_sim_device(scene, std::move(*model));
-  engine::HapticLoopDef ld;
-  ld.rate_hz = scene.def.run.haptic_rate_hz;
-  ld.workspace = scene.def.workspace;
-  loop_ = std::make_unique<engine::HapticLoop>(*device_, *scene.world, ld);
-  period_s_ = 1.0 / ld.rate_hz;
-}
-
-void SceneRun::advance(double seconds) {
-  const long ticks = std::lround(seconds / period_s_);
-  for (long k = 0; k < ticks; ++k) {
-    loop_->tick();
-    device_->advance(period_s_);
-  }
-}
-
-render::RenderSnapshot SceneRun::snapshot(int camera) const {
-  render::RenderSnapshot s;
-  const engine::HapticState& h = loop_->state();
-  s.tool_position = h.tool_W;
-  s.proxy_position = h.proxy_W;
-  s.force = h.force_W;
-  if (h.in_contact) s.contacts.push_back(h.proxy_W);
-  s.camera = camera;
-  return s;
 }
 
 }  // namespace hapto::view
