@@ -56,7 +56,12 @@ if(HAPTO_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
 
-# package config: find_package(hapto) gives hapto::device
+# package config: find_package(hapto) gives the modules' targets hapto::core, hapto::device,
+# hapto::engine, hapto::png, hapto::render, hapto::view, hapto::lab, and HAPTO_SCENE_DIR:
+# the scenes, installed with the assets they use (the standalone examples/ build uses them)
+install(DIRECTORY scenes/ DESTINATION ${CMAKE_INSTALL_DATADIR}/hapto/scenes
+        FILES_MATCHING PATTERN "*.yaml")
+install(DIRECTORY assets/ DESTINATION ${CMAKE_INSTALL_DATADIR}/hapto/assets)
 install(EXPORT haptoTargets NAMESPACE hapto:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/hapto)
 configure_package_config_file(cmake/haptoConfig.cmake.in
                               ${CMAKE_CURRENT_BINARY_DIR}/haptoConfig.cmake

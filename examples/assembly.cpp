@@ -6,7 +6,8 @@
 // grasped, it ends standing in the hole on the base, and its energy does not grow while
 // it is carried or after it is released.
 //
-//   assembly [SCENE]   (default: scenes/peg_in_hole.yaml beside the sources)
+//   assembly [SCENE]   (default: peg_in_hole.yaml in HAPTO_SCENE_DIR: the sources' scenes/,
+//                       or share/hapto/scenes of the installed hapto built against)
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -17,7 +18,7 @@
 
 int main(int argc, char** argv) {
   using namespace hapto;
-  const std::string path = argc > 1 ? argv[1] : HAPTO_SOURCE_DIR "/scenes/peg_in_hole.yaml";
+  const std::string path = argc > 1 ? argv[1] : HAPTO_SCENE_DIR "/peg_in_hole.yaml";
   try {
     const engine::SceneModel scene = engine::load_scene(path);
     // the simulated device, held by the scene's scripted hand, in virtual time

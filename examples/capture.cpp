@@ -1,7 +1,7 @@
 // capture.cpp: headless capture of a scene: the engine in virtual time hands its state
 // to an off-screen renderer at the scene's frame rate; frames are written as PNG.
 //
-//   capture [SCENE] [FOLDER] [FRAMES]   (default: scenes/default.yaml, frames/, 30)
+//   capture [SCENE] [FOLDER] [FRAMES]   (default: HAPTO_SCENE_DIR/default.yaml, frames/, 30)
 //
 // Works with no display and no GPU (EGL surfaceless on Mesa's llvmpipe); where no EGL
 // display can be had it says why and the run still completes, without frames.
@@ -16,7 +16,7 @@
 
 int main(int argc, char** argv) {
   using namespace hapto;
-  const std::string path = argc > 1 ? argv[1] : HAPTO_SOURCE_DIR "/scenes/default.yaml";
+  const std::string path = argc > 1 ? argv[1] : HAPTO_SCENE_DIR "/default.yaml";
   const std::string folder = argc > 2 ? argv[2] : "frames";
   const int frames = argc > 3 ? std::atoi(argv[3]) : 30;
   try {

@@ -6,7 +6,7 @@
 // writes the curve as CSV and checks that the tissue feels like its law: F = K d + B v
 // (K and B as in the scene; v the pressing speed along the normal), within 2%.
 //
-//   palpation [SCENE] [CSV]   (default: scenes/palpation.yaml, force_depth.csv)
+//   palpation [SCENE] [CSV]   (default: HAPTO_SCENE_DIR/palpation.yaml, force_depth.csv)
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -17,7 +17,7 @@
 
 int main(int argc, char** argv) {
   using namespace hapto;
-  const std::string path = argc > 1 ? argv[1] : HAPTO_SOURCE_DIR "/scenes/palpation.yaml";
+  const std::string path = argc > 1 ? argv[1] : HAPTO_SCENE_DIR "/palpation.yaml";
   const std::string csv = argc > 2 ? argv[2] : "force_depth.csv";
   try {
     const engine::SceneModel scene = engine::load_scene(path);

@@ -56,14 +56,28 @@ if(TARGET hapto-emulator)  # InputFiles.* runs it too
   add_dependencies(cli_tests hapto-emulator)
 endif()
 
-# the install tree works for another CMake project: install, then configure and build a
-# tiny consumer against it
+# the install tree works for other CMake projects: install_tree installs into a scratch
+# prefix (emptied first); against it, with find_package(hapto), install_consumer configures,
+# builds and runs a tiny consumer, install_examples builds examples/ on its own and runs its
+# four Example.* tests
+set(install_test_dir ${PROJECT_BINARY_DIR}/install-test)
+add_test(NAME install_tree
+         COMMAND ${CMAKE_COMMAND} -DBINARY_DIR=${PROJECT_BINARY_DIR} -DWORK_DIR=${install_test_dir}
+                 -DLIBDIR=${CMAKE_INSTALL_LIBDIR} -DDATADIR=${CMAKE_INSTALL_DATADIR}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/install_tree.cmake)
 add_test(NAME install_consumer
-         COMMAND ${CMAKE_COMMAND} -DBINARY_DIR=${PROJECT_BINARY_DIR}
+         COMMAND ${CMAKE_COMMAND} -DPREFIX=${install_test_dir}/prefix
                  -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
-                 -DWORK_DIR=${PROJECT_BINARY_DIR}/consumer-test
+                 -DWORK_DIR=${install_test_dir}/consumer -DRUN=consumer
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
-set_tests_properties(install_consumer PROPERTIES TIMEOUT 300)
+add_test(NAME install_examples
+         COMMAND ${CMAKE_COMMAND} -DPREFIX=${install_test_dir}/prefix
+                 -DSOURCE_DIR=${PROJECT_SOURCE_DIR}/examples -DNAME=examples
+                 -DWORK_DIR=${install_test_dir}/examples -DCTEST=${CMAKE_CTEST_COMMAND}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
+set_tests_properties(install_tree PROPERTIES TIMEOUT 300 FIXTURES_SETUP hapto_install)
+set_tests_properties(install_consumer install_examples PROPERTIES TIMEOUT 900
+                     FIXTURES_REQUIRED hapto_install)
 
 add_subdirectory(render)
 add_subdirectory(engine)
