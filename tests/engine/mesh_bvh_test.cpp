@@ -12,6 +12,7 @@
 // the analytic distance; icospheres are closed with outward normals and their vertices on
 // the sphere.
 #include <cmath>
+#include <memory>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -76,6 +77,24 @@ TEST(MeshBvh, ClosestPointMatchesTheSphere) {
 }
 
 TEST(MeshBvh, EmptyMeshIsRefused) { EXPECT_THROW(MeshBvh(TriangleMesh{}), std::runtime_error); }
+
+// every BVH alive shares one Embree device; each build's memory is its own (two BVHs of the
+// same mesh report the same bytes, a larger mesh more), and a BVH works on after the one
+// that created the device is gone
+TEST(MeshBvh, EveryBvhSharesOneEmbreeDeviceAndCountsItsOwnMemory) {
+  const TriangleMesh small = make_icosphere(0.05, 2), large = make_icosphere(0.05, 5);
+  auto first = std::make_unique<MeshBvh>(small);
+  const MeshBvh same(small), bigger(large);
+  EXPECT_EQ(first->device(), same.device());
+  EXPECT_EQ(first->device(), bigger.device());
+  EXPECT_GT(first->memory_bytes(), 0u);
+  EXPECT_EQ(first->memory_bytes(), same.memory_bytes());
+  EXPECT_GT(bigger.memory_bytes(), 10 * same.memory_bytes());
+  first.reset();
+  const RayHit h = same.cast({0.0, 0.0, 0.1}, {0.0, 0.0, 0.0});
+  ASSERT_TRUE(h.hit);
+  EXPECT_NEAR(h.t * 0.1, 0.1 - 0.05, 2e-3);  // the icosphere's facets lie within 2 mm
+}
 
 }  // namespace
 }  // namespace hapto::engine

@@ -5,6 +5,8 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <memory>
+#include <mutex>
 #include <stdexcept>
 #include <string>
 
@@ -18,6 +20,38 @@ namespace {
 bool count_memory(void* user, ssize_t bytes, bool /*post*/) {
   static_cast<std::atomic<long long>*>(user)->fetch_add(static_cast<long long>(bytes));
   return true;
+}
+
+// the one Embree device every BVH of the process shares (its threads, its allocator),
+// created with the first BVH and released with the last; builds take its lock (queries
+// do not), so the memory a build adds is that BVH's
+struct SharedDevice {
+  RTCDevice device = nullptr;
+  std::atomic<long long> bytes{0};
+  std::mutex build;
+  SharedDevice() {
+    device = rtcNewDevice("threads=2");
+    if (!device) {
+      throw std::runtime_error("Embree: cannot create a device (error " +
+                               std::to_string(static_cast<int>(rtcGetDeviceError(nullptr))) + ")");
+    }
+    rtcSetDeviceMemoryMonitorFunction(device, count_memory, &bytes);
+  }
+  ~SharedDevice() { rtcReleaseDevice(device); }
+  SharedDevice(const SharedDevice&) = delete;
+  SharedDevice& operator=(const SharedDevice&) = delete;
+};
+
+std::shared_ptr<SharedDevice> shared_device() {
+  static std::mutex m;
+  static std::weak_ptr<SharedDevice> cached;
+  const std::lock_guard<std::mutex> lock(m);
+  std::shared_ptr<SharedDevice> d = cached.lock();
+  if (!d) {
+    d = std::make_shared<SharedDevice>();
+    cached = d;
+  }
+  return d;
 }
 
 struct PointQueryData {
@@ -48,12 +82,10 @@ bool closest_callback(RTCPointQueryFunctionArguments* args) {
 }  // namespace
 
 struct MeshBvh::Impl {
-  RTCDevice device = nullptr;
+  std::shared_ptr<SharedDevice> shared = shared_device();
   RTCScene scene = nullptr;
-  std::atomic<long long> bytes{0};  // Embree's build threads report here
   ~Impl() {
-    if (scene) rtcReleaseScene(scene);
-    if (device) rtcReleaseDevice(device);
+    if (scene) rtcReleaseScene(scene);  // (before the device it was made on)
   }
 };
 
@@ -62,17 +94,16 @@ MeshBvh::MeshBvh(const TriangleMesh& mesh) : impl_(std::make_unique<Impl>()), me
     throw std::runtime_error("MeshBvh: the mesh is empty");
   }
   const auto t0 = std::chrono::steady_clock::now();
-  // device and scene: robust traversal (no missed hits on edges), high build quality
-  impl_->device = rtcNewDevice("threads=2");
-  if (!impl_->device) {
-    throw std::runtime_error("Embree: cannot create a device (error " +
-                             std::to_string(static_cast<int>(rtcGetDeviceError(nullptr))) + ")");
-  }
-  rtcSetDeviceMemoryMonitorFunction(impl_->device, count_memory, &impl_->bytes);
-  impl_->scene = rtcNewScene(impl_->device);
+  // the scene on the shared device: robust traversal (no missed hits on edges), high build
+  // quality; one build at a time, so the device's memory growth is this BVH's
+  SharedDevice& shared = *impl_->shared;
+  const std::lock_guard<std::mutex> building(shared.build);
+  const long long bytes_before = shared.bytes.load();
+  RTCDevice device = shared.device;
+  impl_->scene = rtcNewScene(device);
   rtcSetSceneFlags(impl_->scene, RTC_SCENE_FLAG_ROBUST);
   rtcSetSceneBuildQuality(impl_->scene, RTC_BUILD_QUALITY_MEDIUM);
-  RTCGeometry geom = rtcNewGeometry(impl_->device, RTC_GEOMETRY_TYPE_TRIANGLE);
+  RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
   auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0,
                                                         RTC_FORMAT_FLOAT3, 3 * sizeof(float),
                                                         mesh_.vertices.size()));
@@ -96,17 +127,20 @@ MeshBvh::MeshBvh(const TriangleMesh& mesh) : impl_(std::make_unique<Impl>()), me
   rtcAttachGeometry(impl_->scene, geom);
   rtcReleaseGeometry(geom);
   rtcCommitScene(impl_->scene);
-  const RTCError err = rtcGetDeviceError(impl_->device);
+  const RTCError err = rtcGetDeviceError(device);
   if (err != RTC_ERROR_NONE) {
     throw std::runtime_error("Embree: building the BVH failed (error " +
                              std::to_string(static_cast<int>(err)) + ")");
   }
   build_ms_ =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  memory_bytes_ = static_cast<std::size_t>(std::max<long long>(0, impl_->bytes.load()));
+  memory_bytes_ =
+      static_cast<std::size_t>(std::max<long long>(0, shared.bytes.load() - bytes_before));
 }
 
 MeshBvh::~MeshBvh() = default;
+
+const void* MeshBvh::device() const noexcept { return impl_->shared->device; }
 
 RayHit MeshBvh::cast(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const noexcept {
   RayHit out;

@@ -45,6 +45,8 @@ class MeshBvh {
   const TriangleMesh& mesh() const noexcept { return mesh_; }
   double build_ms() const noexcept { return build_ms_; }
   std::size_t memory_bytes() const noexcept { return memory_bytes_; }
+  // the Embree device the BVH was built on: one for every BVH alive in the process
+  const void* device() const noexcept;
 
  private:
   struct Impl;
