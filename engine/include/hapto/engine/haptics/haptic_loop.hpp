@@ -32,15 +32,9 @@
 #include "hapto/engine/haptics/proxy.hpp"
 #include "hapto/engine/haptics/recording.hpp"
 #include "hapto/engine/haptics/tick_stats.hpp"
+#include "hapto/engine/haptics/workspace_map.hpp"
 
 namespace hapto::engine {
-
-// device frame D -> world frame W: p_W = offset + rotation * (scale * p_D)
-struct WorkspaceMap {
-  double scale = 1.0;
-  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
-  Eigen::Vector3d offset = Eigen::Vector3d::Zero();  // [m]
-};
 
 struct HapticLoopDef {
   double rate_hz = 1000.0;  // 500 .. 4000

@@ -13,7 +13,8 @@
 
 #include "hapto/engine/geometry/material.hpp"
 #include "hapto/engine/geometry/shapes.hpp"
-#include "hapto/engine/haptics/haptic_loop.hpp"
+#include "hapto/engine/haptics/passivity_control.hpp"
+#include "hapto/engine/haptics/workspace_map.hpp"
 
 namespace hapto::engine {
 
