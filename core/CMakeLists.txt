@@ -2,6 +2,8 @@
 # monotonic clock, parallel_for, the triple buffer
 find_package(Threads REQUIRED)
 hapto_library(core
+  src/errors.cpp
+  src/input_files.cpp
   src/parallel_for.cpp
   src/yaml_reader.cpp)
 target_link_libraries(hapto_core PUBLIC Eigen3::Eigen Threads::Threads PRIVATE yaml-cpp)

@@ -16,6 +16,8 @@ endif()
 # targets come to need goes here too (the link fails until it does)
 find_package(assimp REQUIRED)
 add_library(hapto_fuzz_code STATIC
+  ${PROJECT_SOURCE_DIR}/core/src/errors.cpp
+  ${PROJECT_SOURCE_DIR}/core/src/input_files.cpp
   ${PROJECT_SOURCE_DIR}/core/src/yaml_reader.cpp
   ${PROJECT_SOURCE_DIR}/device/src/serial/protocol.cpp
   ${PROJECT_SOURCE_DIR}/engine/src/scene/scene_io.cpp

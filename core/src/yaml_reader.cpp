@@ -2,15 +2,11 @@
 #include "hapto/core/yaml_reader.hpp"
 
 #include <algorithm>
-#include <cerrno>
 #include <cmath>
 #include <cstring>
 #include <sstream>
 #include <unordered_map>
 
-#include <fcntl.h>
-#include <sys/stat.h>
-#include <unistd.h>
 
 #include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
@@ -18,17 +14,6 @@
 namespace hapto {
 
 namespace {
-
-std::string located_message(const std::string& file, int line, int column, const std::string& field,
-                            const std::string& what) {
-  std::ostringstream os;
-  os << file;
-  if (line > 0) os << ':' << line << ':' << column;
-  os << ": ";
-  if (!field.empty()) os << field << ": ";
-  os << what;
-  return os.str();
-}
 
 std::size_t edit_distance(const std::string& a, const std::string& b) {
   std::vector<std::size_t> row(b.size() + 1);
@@ -116,13 +101,6 @@ void refuse_second_document(const std::string& text, const std::string& file) {
 
 }  // namespace
 
-InputError::InputError(std::string file, int line, int column, std::string field, std::string what)
-    : std::runtime_error(located_message(file, line, column, field, what)),
-      file_(std::move(file)),
-      field_(std::move(field)),
-      line_(line),
-      column_(column) {}
-
 std::string nearest_word(const std::string& word, const std::vector<std::string>& candidates,
                          std::size_t max_distance) {
   std::string best;
@@ -136,80 +114,6 @@ std::string nearest_word(const std::string& word, const std::vector<std::string>
     }
   }
   return best;
-}
-
-namespace {
-
-// what a file that is not a regular file is, for the message
-std::string file_kind(mode_t mode) {
-  if (S_ISFIFO(mode)) return "a FIFO";
-  if (S_ISCHR(mode)) return "a character device";
-  if (S_ISBLK(mode)) return "a block device";
-  if (S_ISDIR(mode)) return "a folder";
-  if (S_ISSOCK(mode)) return "a socket";
-  return "not a regular file";
-}
-
-// InputError unless st is a regular file of at most max_bytes
-void check_regular(const std::string& path, const struct stat& st, std::uintmax_t max_bytes,
-                   const std::string& what) {
-  if (!S_ISREG(st.st_mode)) {
-    throw InputError(path, 0, 0, "",
-                     "the " + what + " is " + file_kind(st.st_mode) + ", not a regular file");
-  }
-  if (static_cast<std::uintmax_t>(st.st_size) > max_bytes) {
-    throw InputError(path, 0, 0, "",
-                     "the " + what + " has " + std::to_string(st.st_size) +
-                         " bytes, more than the limit of " + std::to_string(max_bytes));
-  }
-}
-
-}  // namespace
-
-InputFile open_input_file(const std::string& path, std::uintmax_t max_bytes,
-                          const std::string& what) {
-  struct stat st {};
-  if (::stat(path.c_str(), &st) != 0) {
-    throw InputError(path, 0, 0, "", "cannot open the " + what + ": " + std::strerror(errno));
-  }
-  check_regular(path, st, max_bytes, what);
-  // non-blocking, so that a FIFO swapped in after the stat cannot block the open either
-  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
-  if (fd < 0) {
-    throw InputError(path, 0, 0, "", "cannot open the " + what + ": " + std::strerror(errno));
-  }
-  InputFile file(::fdopen(fd, "rb"));
-  if (!file) {
-    ::close(fd);
-    throw InputError(path, 0, 0, "", "cannot open the " + what + ": " + std::strerror(errno));
-  }
-  if (::fstat(fd, &st) != 0) {
-    throw InputError(path, 0, 0, "", "cannot open the " + what + ": " + std::strerror(errno));
-  }
-  check_regular(path, st, max_bytes, what);
-  ::fcntl(fd, F_SETFL, ::fcntl(fd, F_GETFL) & ~O_NONBLOCK);
-  return file;
-}
-
-std::string read_input_file(const std::string& path, std::uintmax_t max_bytes,
-                            const std::string& what) {
-  const InputFile file = open_input_file(path, max_bytes, what);
-  std::string data;
-  char buf[1 << 16];
-  for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, file.get())) > 0;) {
-    if (data.size() + n > max_bytes) {  // grown since the check (or /proc-like)
-      throw InputError(
-          path, 0, 0, "",
-          "the " + what + " holds more than the limit of " + std::to_string(max_bytes) + " bytes");
-    }
-    data.append(buf, n);
-  }
-  if (std::ferror(file.get()) != 0) throw InputError(path, 0, 0, "", "cannot read the " + what);
-  return data;
-}
-
-std::string read_text_file(const std::string& path) {
-  return read_input_file(path, kMaxTextFileBytes, "file");
 }
 
 MapReader MapReader::from_file(const std::string& path) {

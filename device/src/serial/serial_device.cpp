@@ -3,7 +3,7 @@
 #include "hapto/device/serial/serial_device.hpp"
 
 #include "hapto/core/clock.hpp"
-#include "hapto/core/yaml_reader.hpp"
+#include "hapto/core/errors.hpp"
 
 #include <fcntl.h>
 #include <poll.h>

@@ -14,7 +14,7 @@
 #include <cstring>
 #include <stdexcept>
 
-#include "hapto/core/yaml_reader.hpp"
+#include "hapto/core/input_files.hpp"
 
 namespace hapto::engine {
 

@@ -10,7 +10,7 @@
 #include <assimp/scene.h>
 #include <assimp/Importer.hpp>
 
-#include "hapto/core/yaml_reader.hpp"
+#include "hapto/core/input_files.hpp"
 
 namespace hapto::engine {
 

@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "hapto/core/yaml_reader.hpp"
+#include "hapto/core/errors.hpp"
 #include "mesh_import_internal.hpp"
 
 namespace hapto::engine::detail {

@@ -10,7 +10,7 @@
 #include <limits>
 #include <sstream>
 
-#include "hapto/core/yaml_reader.hpp"
+#include "hapto/core/errors.hpp"
 #include "hapto/engine/scene/mesh_import.hpp"
 #include "mesh_import_internal.hpp"
 

@@ -8,7 +8,7 @@
 #include <cstring>
 #include <filesystem>
 
-#include "hapto/core/yaml_reader.hpp"
+#include "hapto/core/errors.hpp"
 #include "hapto/engine/scene/mesh_import.hpp"
 #include "mesh_import_internal.hpp"
 

@@ -8,7 +8,7 @@
 
 #include <Eigen/Geometry>
 
-#include "hapto/core/yaml_reader.hpp"
+#include "hapto/core/errors.hpp"
 #include "hapto/engine/scene/mesh_import.hpp"
 
 namespace hapto::engine {

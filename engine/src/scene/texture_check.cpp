@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <cstring>
 
-#include "hapto/core/yaml_reader.hpp"
+#include "hapto/core/input_files.hpp"
 
 namespace hapto::engine {
 

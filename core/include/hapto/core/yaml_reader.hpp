@@ -6,59 +6,21 @@
 #pragma once
 
 #include <array>
-#include <cstdint>
-#include <cstdio>
 #include <memory>
 #include <set>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include <Eigen/Core>
+
+#include "hapto/core/errors.hpp"
+#include "hapto/core/input_files.hpp"
 
 namespace YAML {
 class Node;
 }
 
 namespace hapto {
-
-// bad user input: a file, a flag or a value; what() is the full located message
-class InputError : public std::runtime_error {
- public:
-  InputError(std::string file, int line, int column, std::string field, std::string what);
-  const std::string& file() const { return file_; }
-  int line() const { return line_; }      // 1-based, 0 if unknown
-  int column() const { return column_; }  // 1-based, 0 if unknown
-  const std::string& field() const { return field_; }
-
- private:
-  std::string file_, field_;
-  int line_, column_;
-};
-
-// the largest text file hapto reads (a scene, a device model) [bytes]
-inline constexpr std::uintmax_t kMaxTextFileBytes = std::uintmax_t{16} << 20;
-
-struct FileCloser {
-  void operator()(std::FILE* f) const { std::fclose(f); }
-};
-using InputFile = std::unique_ptr<std::FILE, FileCloser>;
-
-// path opened for reading when it is a regular file of at most max_bytes; anything else (a
-// FIFO, a device such as /dev/zero, a folder, a socket, a larger file) is an InputError
-// naming the path and `what` (e.g. "mesh file"). A FIFO is refused by stat before any open,
-// and the file opened is checked again by fstat, so nothing blocks and nothing unbounded is
-// read (docs/safety.md).
-InputFile open_input_file(const std::string& path, std::uintmax_t max_bytes,
-                          const std::string& what);
-
-// the whole file through open_input_file; InputError when it cannot be read or has grown
-// beyond max_bytes while being read
-std::string read_input_file(const std::string& path, std::uintmax_t max_bytes,
-                            const std::string& what);
-
-// a whole text file (at most kMaxTextFileBytes) through read_input_file
-std::string read_text_file(const std::string& path);
 
 // the closest of candidates to word by edit distance ("" when none is within
 // max_distance; 0 picks a distance from the word's length)

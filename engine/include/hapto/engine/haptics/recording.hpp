@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "hapto/core/errors.hpp"
 #include "hapto/device/device.hpp"
 #include "hapto/device/haptic_device.hpp"
 
@@ -65,7 +66,10 @@ template <typename T>
 class RecordRing {
  public:
   explicit RecordRing(std::size_t capacity_pow2 = 1u << 15)
-      : slots_(capacity_pow2), mask_(capacity_pow2 - 1) {}
+      : slots_(capacity_pow2), mask_(capacity_pow2 - 1) {
+    HAPTO_ASSERT(capacity_pow2 > 0 && (capacity_pow2 & mask_) == 0,
+                 "a RecordRing's capacity is a power of two");
+  }
   bool push(const T& r) noexcept {
     const std::uint64_t h = head_.load(std::memory_order_relaxed);
     if (h - tail_.load(std::memory_order_acquire) >= slots_.size()) {
