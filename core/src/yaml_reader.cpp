@@ -7,7 +7,6 @@
 #include <sstream>
 #include <unordered_map>
 
-
 #include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
