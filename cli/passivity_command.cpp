@@ -381,6 +381,17 @@ device::DeviceModel device_model(const std::string& name) {
   return device::device_model_of(spec);
 }
 
+// summary.json into --out, and the JSON on stdout with --json (true: it was printed)
+bool emit_summary(const Args& a, const Json& j) {
+  if (a.has("--out")) {
+    const std::filesystem::path d = prepare(a.text("--out"));
+    write_file_atomic((d / "summary.json").string(), j.str() + "\n");
+  }
+  if (!a.has("--json")) return false;
+  std::cout << j.str() << "\n";
+  return true;
+}
+
 std::vector<int> bench_axes(const Args& a) {
   const std::string axis = a.text("--axis", "x");
   if (axis == "all") return {0, 1, 2};
@@ -430,14 +441,7 @@ int run_ideal_device(const Args& a, const Setup& s) {
   }
   j.end_array();
   j.end_object();
-  if (a.has("--out")) {
-    const std::filesystem::path d = prepare(a.text("--out"));
-    write_file_atomic((d / "summary.json").string(), j.str() + "\n");
-  }
-  if (a.has("--json")) {
-    std::cout << j.str() << "\n";
-    return 0;
-  }
+  if (emit_summary(a, j)) return 0;
   for (const pv::IdealAxisResult& r : res) {
     std::printf(
         "ideal device, axis %c: largest stable K through the haptic loop %.0f N/m; exact "
@@ -514,14 +518,7 @@ int run_device(const Args& a, const Setup& s) {
   }
   j.end_array();
   j.end_object();
-  if (a.has("--out")) {
-    const std::filesystem::path d = prepare(a.text("--out"));
-    write_file_atomic((d / "summary.json").string(), j.str() + "\n");
-  }
-  if (a.has("--json")) {
-    std::cout << j.str() << "\n";
-    return 0;
-  }
+  if (emit_summary(a, j)) return 0;
   for (const pv::DeviceAxisResult& r : res) {
     std::printf(
         "axis %c: m_eff %.3f kg, b_eff %.3f N s/m; largest stable K on the device %.0f N/m; "
@@ -684,11 +681,7 @@ int run_scene(const Args& a, const Setup& s) {
   j.end_array();
   j.value("k_stable_max_n_per_m", weakest).value("all_stable", all_stable);
   j.end_object();
-  if (a.has("--out")) {
-    const std::filesystem::path d = prepare(a.text("--out"));
-    write_file_atomic((d / "summary.json").string(), j.str() + "\n");
-  }
-  if (a.has("--json")) std::cout << j.str() << "\n";
+  emit_summary(a, j);
   return all_stable ? 0 : 1;
 }
 

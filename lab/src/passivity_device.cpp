@@ -108,6 +108,42 @@ RenderDef device_render_1dof(const DeviceAxisDef& def) {
   return r;
 }
 
+device::HandDef pressing_hand(const Eigen::Vector3d& target, double stiffness_n_per_m) {
+  device::HandDef hand;
+  hand.active = true;
+  hand.mass_kg = 0.0;
+  hand.damping_n_s_per_m = 0.0;
+  hand.stiffness_n_per_m = stiffness_n_per_m;
+  hand.target = [target](double, Eigen::Vector3d& p, Eigen::Vector3d& v) {
+    p = target;
+    v.setZero();
+  };
+  return hand;
+}
+
+engine::HapticWorld one_wall(const Eigen::Vector3d& point, const Eigen::Vector3d& normal, double K,
+                             double B) {
+  engine::HapticWorldDef wd;
+  engine::WallDef wall;
+  wall.point = point;
+  wall.normal = normal;
+  wall.material.stiffness_n_per_m = K;
+  wall.material.damping_n_s_per_m = B;
+  wd.walls.push_back(wall);
+  return engine::HapticWorld(std::move(wd));
+}
+
+engine::HapticLoopDef bench_loop_def(double rate_hz, const engine::PassivityControlDef& passivity) {
+  engine::HapticLoopDef ld;
+  ld.rate_hz = rate_hz;
+  ld.force_ramp_s = 0.0;       // the run starts in contact
+  ld.compute_budget_s = 10.0;  // virtual time: the host's stalls are not the device's
+  ld.sched_fifo = false;
+  ld.lock_memory = false;
+  ld.passivity = passivity;
+  return ld;
+}
+
 DeviceRun watch_contact_run(engine::HapticLoop& loop,
                             const std::function<double()>& velocity_along_axis,
                             const Eigen::Vector3d& c, const Eigen::Vector3d& n, double T,
@@ -153,34 +189,9 @@ DeviceRun run_device_axis(const device::DeviceModel& model, const DeviceAxisDef&
   sd.start_position = c - n * depth_eq * (1.0 + def.perturbation_rel);
   device::SimDevice dev(model, sd);
   dev.open();
-  device::HandDef hand;
-  hand.active = true;
-  hand.mass_kg = 0.0;
-  hand.damping_n_s_per_m = 0.0;
-  hand.stiffness_n_per_m = kp;
-  const Eigen::Vector3d target = c - n * (def.preload_n / kp);
-  hand.target = [target](double, Eigen::Vector3d& p, Eigen::Vector3d& v) {
-    p = target;
-    v.setZero();
-  };
-  dev.set_hand(hand);
-
-  engine::HapticWorldDef wd;
-  engine::WallDef wall;
-  wall.point = c;
-  wall.normal = n;
-  wall.material.stiffness_n_per_m = K;
-  wall.material.damping_n_s_per_m = def.wall_damping_n_s_per_m;
-  wd.walls.push_back(wall);
-  const engine::HapticWorld world(std::move(wd));
-  engine::HapticLoopDef ld;
-  ld.rate_hz = def.rate_hz;
-  ld.force_ramp_s = 0.0;       // the run starts in contact
-  ld.compute_budget_s = 10.0;  // virtual time: the host's stalls are not the device's
-  ld.sched_fifo = false;
-  ld.lock_memory = false;
-  ld.passivity = def.passivity;
-  engine::HapticLoop loop(dev, world, ld);
+  dev.set_hand(pressing_hand(c - n * (def.preload_n / kp), kp));
+  const engine::HapticWorld world = one_wall(c, n, K, def.wall_damping_n_s_per_m);
+  engine::HapticLoop loop(dev, world, bench_loop_def(def.rate_hz, def.passivity));
 
   // the oscillation's scale, and what the encoders can resolve along the axis
   const EffectiveDynamics e = effective_dynamics(model, def.sim.plant, c, n);

@@ -61,34 +61,10 @@ DeviceRun run_ideal_axis(const IdealAxisDef& def, double K) {
   dd.max_force_n = 1e6;  // the bench measures the wall, not the clip
   device::IdealDevice dev(dd);
   dev.open();
-  device::HandDef hand;
-  hand.active = true;
-  hand.damping_n_s_per_m = 0.0;
-  hand.stiffness_n_per_m = kp;
-  const Eigen::Vector3d target = c - n * (def.preload_n / kp);
-  hand.target = [target](double, Eigen::Vector3d& p, Eigen::Vector3d& v) {
-    p = target;
-    v.setZero();
-  };
-  dev.set_hand(hand);
-
-  // the wall through c along n, and the loop that renders it
-  engine::HapticWorldDef wd;
-  engine::WallDef wall;
-  wall.point = c;
-  wall.normal = n;
-  wall.material.stiffness_n_per_m = K;
-  wall.material.damping_n_s_per_m = def.wall_damping_n_s_per_m;
-  wd.walls.push_back(wall);
-  const engine::HapticWorld world(std::move(wd));
-  engine::HapticLoopDef ld;
-  ld.rate_hz = def.rate_hz;
-  ld.force_ramp_s = 0.0;       // the run starts in contact
-  ld.compute_budget_s = 10.0;  // virtual time: the host's stalls are not the device's
-  ld.max_force_n = 1e6;        // the bench measures the wall, not the clip
-  ld.sched_fifo = false;
-  ld.lock_memory = false;
-  ld.passivity = def.passivity;
+  dev.set_hand(pressing_hand(c - n * (def.preload_n / kp), kp));
+  const engine::HapticWorld world = one_wall(c, n, K, def.wall_damping_n_s_per_m);
+  engine::HapticLoopDef ld = bench_loop_def(def.rate_hz, def.passivity);
+  ld.max_force_n = dd.max_force_n;  // the bench measures the wall, not the clip
   engine::HapticLoop loop(dev, world, ld);
 
   const double omega = std::sqrt((K + kp) / dd.mass_kg);

@@ -72,6 +72,14 @@ struct DeviceRun {
 };
 DeviceRun run_device_axis(const device::DeviceModel& model, const DeviceAxisDef& def, double K);
 
+// the bench's parts: a massless, undamped hand spring pulling toward target; one wall
+// through point along normal (stiffness K, damping B); the loop of a run that starts in
+// contact, on virtual time
+device::HandDef pressing_hand(const Eigen::Vector3d& target, double stiffness_n_per_m);
+engine::HapticWorld one_wall(const Eigen::Vector3d& point, const Eigen::Vector3d& normal, double K,
+                             double B);
+engine::HapticLoopDef bench_loop_def(double rate_hz, const engine::PassivityControlDef& passivity);
+
 // one contact run of `loop` (already in contact along n through c, at period T): tick and
 // advance until duration_s, a divergence (non-finite, 1000 v_ref, a watchdog event) or lost
 // contact, tracking the envelope of the true velocity along the axis (peaks below floor
