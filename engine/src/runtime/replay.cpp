@@ -6,6 +6,7 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "hapto/core/errors.hpp"
 #include "hapto/device/device_spec.hpp"
 #include "hapto/device/model/model_io.hpp"
 
@@ -61,11 +62,13 @@ bool ReplayDevice::send(const device::JointCommand&) noexcept { return true; }
 device::DeviceModel replay_device_model(const RecordingHeader& h) {
   // sim and sim:FILE name their model; any other device (serial, or a name this build does
   // not know) ran the built-in one
-  const std::string& name = h.device;
-  if (name.rfind("sim:", 0) == 0 && name.size() > 4) {
-    return device::device_model_of(device::parse_device_spec(name, "recording", 0, 0, "device"));
+  device::DeviceSpec spec;
+  try {
+    spec = device::parse_device_spec(h.device, "recording", 0, 0, "device");
+  } catch (const InputError&) {
+    return device::default_device_model();
   }
-  return device::default_device_model();
+  return device::device_model_of(spec);
 }
 
 ReplayResult replay(const SceneModel& scene, const Recording& rec, EngineDef def) {
