@@ -40,7 +40,7 @@ case "$kind" in
     # minute of simulated time of the grasped body (the other dual-rate tests run the same
     # threads), and the static-force experiment (three minutes under TSan; the gravity
     # experiment runs the same parallel_for workers)
-    exclude="install_consumer|ThreadKeeps|RealTimeRun|StreamsAt1kHz|HaptoRunDrives|GravityExperiment\\.Fig10|GraspedBodyEnergy|StaticExperiment"
+    exclude="install_|ThreadKeeps|RealTimeRun|StreamsAt1kHz|HaptoRunDrives|GravityExperiment\\.Fig10|GraspedBodyEnergy|StaticExperiment"
     # races inside Mesa's llvmpipe (not instrumented) are not ours (scripts/tsan.supp)
     export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$PWD/scripts/tsan.supp"
     ;;
@@ -71,7 +71,9 @@ else
   # breaks the pace, not the code: the simulated plant's, the emulator's stream and
   # `hapto run` over it) stay in the normal pass, and so do the minute of
   # simulated time of the grasped body and the delta-axes passivity sweep (3 and 2 minutes
-  # here; shorter dual-rate and passivity tests run the same code)
+  # here; shorter dual-rate and passivity tests run the same code), the 315-frame capture
+  # of the peg scene (the shorter capture tests run the same path), and the install tests
+  # (an instrumented install cannot link an uninstrumented consumer)
   ctest --output-on-failure -j"$jobs" \
-        -E "install_consumer|HapticTick|AllocateNothing|Experiment|GravityCompensation|EnergyBalance|MainJob|Robustness|AssimpTestModels|Million|RealTime|ThreadKeeps|StalledPhysics|GraspedBodyEnergy|PassivityDevice\\.DeltaAxes|SerialLink|HaptoRunDrives|Cli\\.Capture|Cli\\.Eval"
+        -E "install_|HapticTick|AllocateNothing|Experiment|GravityCompensation|EnergyBalance|MainJob|Robustness|AssimpTestModels|Million|RealTime|ThreadKeeps|StalledPhysics|GraspedBodyEnergy|PassivityDevice\\.DeltaAxes|SerialLink|HaptoRunDrives|Cli\\.Capture|CapturePhysics|Cli\\.Eval"
 fi
