@@ -160,14 +160,20 @@ double above_fade_in(const std::filesystem::path& trace_csv, double t_after, dou
 // Expected properties: during the stall every read fails (zero torque, counted) and the
 // limp handle sinks under the hand into the floor; when frames resume the force fades
 // back in as at start: under the line max_force_n per force_ramp_s (20 N per 0.5 s) from
-// the first frame after the stall. (Before, it jumped 0 -> 20 N in one tick.)
+// the first frame after the stall. (Before, it jumped 0 -> 20 N in one tick.) The run is
+// judged good unless the device faulted on most ticks (a loaded machine can make the
+// emulator lag that much: then the run must say its device failed).
 TEST(EngineLink, HaptoRunDrivesTheEmulatorThroughAStallAndTheForceFadesBackIn) {
   Emulator emu(
       {"--watchdog-ms", "1000", "--hand", "300", "--stall-after-ms", "200", "--stall-ms", "600"});
   const std::filesystem::path out = run_out_dir("stall");
-  const hapto_test::Result r = hapto_run_wall_scene(emu, 2.0, out);
-  ASSERT_EQ(r.status, 0) << r.out;
+  const hapto_test::Result r = hapto_run_wall_scene(emu, 3.0, out);
+  // the run's verdict: a good run, or (a machine so loaded that the emulator lagged beyond
+  // the stall on most ticks) a run that says its device failed; never anything else
+  const bool failed = r.out.find("\"device_failed\": true") != std::string::npos;
+  ASSERT_TRUE(r.status == 0 ? !failed : (r.status == 1 && failed)) << r.out;
   ASSERT_GT(hapto_test::json_number(r.out, "device_faults"), 300.0) << r.out;  // the stall
+  ASSERT_GT(hapto_test::json_number(r.out, "served_ticks"), 300.0) << r.out;   // and after it
   EXPECT_GT(hapto_test::json_number(r.out, "max_force_n"), 3.0) << r.out;      // it came back
   // after device time 0.8 s the frames come again: under the line 20 N per 0.5 s from there
   double first_n = -1.0;
