@@ -239,7 +239,9 @@ TEST(SerialDevice, OpenDeviceBuildsItFromTheName) {
 // ---- streaming ----
 
 TEST(SerialLink, StreamsAt1kHzAndMatchesTheEmulatorsDeviceCountForCount) {
-  Link link;
+  // the firmware's loop in the real-time class, as on the microcontroller (where allowed):
+  // the stream's pace is what this measures, not the machine's other load
+  Link link({"--sched-fifo", "70"});
   const double wall0 = now_s();
   ASSERT_TRUE(link.hold_until(400));
   const double wall = now_s() - wall0;

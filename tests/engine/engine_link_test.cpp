@@ -109,7 +109,9 @@ TEST(EngineLink, HaptoRunDrivesTheEmulatorOverTheSerialLink) {
   // (the emulator's watchdog at 1 s rather than 10 ms: on this shared 2-core machine both
   // processes' threads stall for tens of milliseconds under a parallel ctest, and each
   // such stall would trip it; what trips it is tested in serial_test.cpp)
-  Emulator emu({"--watchdog-ms", "1000"});
+  // (and the firmware's loop in the real-time class where allowed, as on the
+  // microcontroller: beside other load the pace is the subject, not the machine)
+  Emulator emu({"--watchdog-ms", "1000", "--sched-fifo", "70"});
   const std::filesystem::path out = run_out_dir("serial");
   const hapto_test::Result r = hapto_run_wall_scene(emu, 1.0, out);
   ASSERT_EQ(r.status, 0) << r.out;
@@ -164,8 +166,8 @@ double above_fade_in(const std::filesystem::path& trace_csv, double t_after, dou
 // judged good unless the device faulted on most ticks (a loaded machine can make the
 // emulator lag that much: then the run must say its device failed).
 TEST(EngineLink, HaptoRunDrivesTheEmulatorThroughAStallAndTheForceFadesBackIn) {
-  Emulator emu(
-      {"--watchdog-ms", "1000", "--hand", "300", "--stall-after-ms", "200", "--stall-ms", "600"});
+  Emulator emu({"--watchdog-ms", "1000", "--hand", "300", "--stall-after-ms", "200", "--stall-ms",
+                "600", "--sched-fifo", "70"});
   const std::filesystem::path out = run_out_dir("stall");
   const hapto_test::Result r = hapto_run_wall_scene(emu, 3.0, out);
   // the run's verdict: a good run, or (a machine so loaded that the emulator lagged beyond

@@ -5,6 +5,8 @@
 // virtual time), write its state frame. Signals come through a signalfd read each tick,
 // so there is no handler and no global state.
 #include <poll.h>
+#include <pthread.h>
+#include <sched.h>
 #include <signal.h>
 #include <sys/signalfd.h>
 #include <time.h>
@@ -227,6 +229,13 @@ int run(const Options& o) {
 
   Deadline deadline;
   deadline.duration_s = o.duration_s;
+  // the loop's real-time class, where the system allows it (tried, said, never required)
+  if (o.sched_fifo > 0) {
+    sched_param sp{};
+    sp.sched_priority = o.sched_fifo;
+    const int rc = pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp);
+    if (rc != 0) std::fprintf(stderr, "hapto-emulator: no SCHED_FIFO: %s\n", std::strerror(rc));
+  }
   // serve each host in turn; with --duration 0 the first host's leaving ends the run
   const char* why = "";
   while (wait_for_host(pty, signals, deadline, why)) {

@@ -58,6 +58,8 @@ const char* usage() {
          "  --hand K              an operator's hand holds the handle where it starts,\n"
          "                        K N/m stiff (default: nobody holds it)\n"
          "  --seed N              which bits --corrupt-every flips (1)\n"
+         "  --sched-fifo P        run the 1 kHz loop SCHED_FIFO at priority P (1-99), as the\n"
+         "                        firmware's timer interrupt is; a note when not allowed\n"
          "  --help                this text\n"
          "\n"
          "Device time starts when the host opens the pty. Exit status: 0 ok, 1 the pty\n"
@@ -94,6 +96,8 @@ Options parse_options(int argc, const char* const* argv) {
       o.close_after_ms = integer(flag, v, 0, kDay);
     } else if (flag == "--hand") {
       o.firmware.hand_n_per_m = number(flag, v, 1.0, 1e5);
+    } else if (flag == "--sched-fifo") {
+      o.sched_fifo = static_cast<int>(integer(flag, v, 1, 99));
     } else if (flag == "--seed") {
       o.firmware.seed = static_cast<std::uint64_t>(integer(flag, v, 0, 0x7FFFFFFF));
     } else {
