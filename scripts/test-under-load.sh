@@ -19,5 +19,5 @@ for ((k = 1; k <= runs; ++k)); do
     grep -E "Failed|Timeout" "build/under-load-$k.log" >&2 || true
     exit 1
   fi
-  echo "test-under-load: run $k of $runs green in $((SECONDS - start)) s ($(grep -o '[0-9]* tests passed' "build/under-load-$k.log" | head -1), $(grep -oE 'out of [0-9]+' "build/under-load-$k.log" | head -1))" >&2
+  echo "test-under-load: run $k of $runs green in $((SECONDS - start)) s ($(grep -oE '[0-9]+% tests passed, [0-9]+ tests failed out of [0-9]+' "build/under-load-$k.log" | head -1))" >&2
 done
