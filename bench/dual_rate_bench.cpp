@@ -17,7 +17,6 @@
 #include <filesystem>
 #include <string>
 
-#include "cli/run_command.hpp"
 #include "hapto/core/clock.hpp"
 #include "hapto/device/model/kinematics.hpp"
 #include "hapto/device/model/model_io.hpp"
@@ -31,8 +30,7 @@ namespace {
 using namespace hapto;
 
 engine::SceneModel default_scene() {
-  return engine::compile_scene(engine::parse_scene_text(cli::embedded_default_scene_yaml(),
-                                                        "scenes/default.yaml (embedded)"));
+  return engine::load_scene(HAPTO_SOURCE_DIR "/scenes/default.yaml");
 }
 
 // a device on the wall clock whose handle follows the scene's hand path exactly (inverse
@@ -192,12 +190,13 @@ void BM_Soak(benchmark::State& state) {
 }
 BENCHMARK(BM_Soak)->Iterations(1)->Unit(benchmark::kSecond);
 
-// `hapto run` on the embedded default, in process (4 s of virtual time, frames on)
+// `hapto run` on the embedded default, the program as a user runs it (4 s of virtual time,
+// frames on; the process's start-up included)
 void BM_MainJobDefault(benchmark::State& state) {
   const std::string out = (std::filesystem::temp_directory_path() / "hapto_bench_run").string();
+  const std::string cmd = std::string(HAPTO_PROGRAM) + " run --out " + out + " --force >/dev/null";
   for (auto _ : state) {
-    const int rc = cli::run_run_command({"--out", out, "--force"});
-    if (rc != 0) state.SkipWithError("hapto run failed");
+    if (std::system(cmd.c_str()) != 0) state.SkipWithError("hapto run failed");
   }
 }
 BENCHMARK(BM_MainJobDefault)->Iterations(1)->Unit(benchmark::kMillisecond);
