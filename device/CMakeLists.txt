@@ -12,6 +12,7 @@ add_custom_command(
 
 hapto_library(device
   src/device.cpp
+  src/device_make.cpp
   src/device_spec.cpp
   src/kinematic_device.cpp
   src/model/capability.cpp

@@ -19,6 +19,7 @@ add_library(hapto_fuzz_code STATIC
   ${PROJECT_SOURCE_DIR}/core/src/errors.cpp
   ${PROJECT_SOURCE_DIR}/core/src/input_files.cpp
   ${PROJECT_SOURCE_DIR}/core/src/yaml_reader.cpp
+  ${PROJECT_SOURCE_DIR}/device/src/device_spec.cpp
   ${PROJECT_SOURCE_DIR}/device/src/serial/protocol.cpp
   ${PROJECT_SOURCE_DIR}/engine/src/scene/scene_io.cpp
   ${PROJECT_SOURCE_DIR}/engine/src/scene/asset_files.cpp
