@@ -96,29 +96,47 @@ TEST(HapticLoop, ForcesFadeInAfterStart) {
   EXPECT_LT(f_early, 0.2 * loop.state().force_W.norm());
 }
 
+// a wall clock the test steps by hand: the budget and the hold are rules of real time,
+// tested without a wall-clock margin (a loaded machine may stall any tick for 50 ms)
+double g_stepped_clock_s = 0.0;
+double stepped_clock() noexcept { return g_stepped_clock_s; }
+
 TEST(HapticLoop, ComputeOverBudgetTurnsForceOffForTheHoldTime) {
-  // the budget is a real-time rule: a real-time simulated device, ticked by hand
+  // the budget is a real-time rule: a real-time simulated device, ticked by hand, both
+  // on the stepped clock
+  g_stepped_clock_s = 100.0;
   device::SimDef sd;
   sd.virtual_time = false;
+  sd.wall_clock = &stepped_clock;
   device::SimDevice dev(delta7(), sd);
   dev.open();
   const HapticWorld world = plane_below(0.005);
   HapticLoopDef def;
-  def.compute_budget_s = 0.05;  // far above what a loaded machine stalls inside one tick
+  def.compute_budget_s = 0.05;
   def.watchdog_hold_s = 0.2;
+  def.wall_clock = &stepped_clock;
   HapticLoop loop(dev, world, def);
-  loop.tick();
+  const auto tick_after = [&](double dt) {
+    g_stepped_clock_s += dt;
+    loop.tick();
+  };
+  tick_after(1e-3);
+  EXPECT_EQ(loop.counters().budget_overruns, 0u);
   loop.inject_compute_delay(0.1);  // a 100 ms stall inside one tick
-  loop.tick();
+  tick_after(1e-3);
   loop.inject_compute_delay(0.0);
-  loop.tick();  // within the hold: zero torque
+  tick_after(0.1);  // within the hold: zero torque
   EXPECT_EQ(loop.counters().budget_overruns, 1u);
   EXPECT_EQ(loop.counters().watchdog_events, 1u);
   EXPECT_FALSE(loop.state().force_enabled);
   EXPECT_TRUE(dev.last_sent().tau.isZero(0.0));
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
-  loop.tick();
-  EXPECT_TRUE(loop.state().force_enabled);  // back after the hold
+  tick_after(0.15);  // 0.25 s after the stall: beyond the hold
+  EXPECT_TRUE(loop.state().force_enabled);
+  EXPECT_EQ(loop.counters().watchdog_events, 1u);
+  // a tick that computes just inside the budget is no overrun
+  loop.inject_compute_delay(0.049);
+  tick_after(1e-3);
+  EXPECT_EQ(loop.counters().budget_overruns, 1u);
 }
 
 // in virtual time the same stall changes nothing: the run stays repeatable

@@ -15,8 +15,6 @@ namespace {
 constexpr double kTwoPi = 6.283185307179586;
 constexpr int kWristCountsPerRev = 4096;  // wrist encoders sit on the joints
 
-double monotonic_s() { return monotonic_seconds(); }
-
 }  // namespace
 
 double quantize_angle(double angle, int counts_per_rev, double ratio) noexcept {
@@ -36,7 +34,7 @@ SimDevice::SimDevice(DeviceModel model, SimDef def)
 
 void SimDevice::open() {
   open_ = true;
-  wall_start_s_ = monotonic_s() - plant_.time();
+  wall_start_s_ = def_.wall_clock() - plant_.time();
 }
 
 void SimDevice::close() noexcept { open_ = false; }
@@ -77,11 +75,11 @@ bool SimDevice::read(JointSample& s) noexcept {
   if (!def_.virtual_time) {
     // the clock starts at the first read, not at open(): set-up time is not simulated
     if (!clock_started_) {
-      wall_start_s_ = monotonic_s() - plant_.time();
+      wall_start_s_ = def_.wall_clock() - plant_.time();
       clock_started_ = true;
     }
     const double h = 1.0 / def_.internal_rate_hz;
-    const double now = monotonic_s() - wall_start_s_;
+    const double now = def_.wall_clock() - wall_start_s_;
     const JointCommand& cmd = last_sent();
     int guard = 0;
     while (plant_.time() + h <= now && guard++ < 100000) plant_.step(h, cmd.tau, cmd.gripper_tau);

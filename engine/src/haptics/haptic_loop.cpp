@@ -54,7 +54,7 @@ HapticLoop::~HapticLoop() { stop(); }
 
 void HapticLoop::tick() noexcept {
   TickData k;
-  k.wall_start_s = monotonic_seconds();
+  k.wall_start_s = def_.wall_clock();
   if (last_tick_wall_ >= 0.0) period_.record(k.wall_start_s - last_tick_wall_);
   last_tick_wall_ = k.wall_start_s;
   ++counters_.ticks;
@@ -271,7 +271,7 @@ void HapticLoop::check_runaway(const TickData& k) noexcept {
 }
 
 void HapticLoop::check_compute_budget(const TickData& k) noexcept {
-  const double compute = monotonic_seconds() - k.wall_start_s + injected_delay_s_;
+  const double compute = def_.wall_clock() - k.wall_start_s + injected_delay_s_;
   compute_.record(compute);
   if (compute > def_.compute_budget_s && !virtual_time_) {
     ++counters_.budget_overruns;

@@ -13,6 +13,10 @@ inline double monotonic_seconds() noexcept {
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
+// a clock read on real time [s]: monotonic_seconds, or one a test steps by hand so that a
+// rule of the wall clock (a compute budget, a hold) is tested without a wall-clock margin
+using WallClock = double (*)() noexcept;
+
 // sleep until the absolute monotonic time t [s] (clock_nanosleep with TIMER_ABSTIME)
 inline void sleep_until_seconds(double t) noexcept {
   timespec ts{};

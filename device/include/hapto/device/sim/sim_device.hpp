@@ -17,6 +17,7 @@
 
 #include <Eigen/Core>
 
+#include "hapto/core/clock.hpp"
 #include "hapto/device/device.hpp"
 #include "hapto/device/sim/sim_plant.hpp"
 
@@ -24,6 +25,7 @@ namespace hapto::device {
 
 struct SimDef {
   bool virtual_time = true;
+  WallClock wall_clock = &monotonic_seconds;      // what real time follows
   double internal_rate_hz = 10000.0;              // plant integration rate [Hz], >= 10 kHz
   PlantDef plant;                                 // friction, lag, cable, limits (sim_plant.hpp)
   bool quantize_encoders = true;                  // report angles in whole encoder counts

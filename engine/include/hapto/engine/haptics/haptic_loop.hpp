@@ -22,6 +22,7 @@
 #include <Eigen/Geometry>
 
 #include <memory>
+#include "hapto/core/clock.hpp"
 #include "hapto/core/triple_buffer.hpp"
 #include "hapto/device/device.hpp"
 #include "hapto/device/haptic_device.hpp"
@@ -56,6 +57,7 @@ struct HapticLoopDef {
   // runaway check's
   double max_joint_rate_rad_per_s = 500.0;
   double watchdog_hold_s = 0.2;  // force stays off this long after an event [s]
+  WallClock wall_clock = &monotonic_seconds;  // times the period and the compute
   // a joint-level device (the delta) is run through a KinematicDevice with these
   // (gravity_compensation and max_joint_rate_rad_per_s above too)
   double gripper_lever_m = 0.02;  // finger force -> gripper sector torque [m]
