@@ -56,7 +56,7 @@ struct HapticLoopDef {
   // at 57,000 rpm): a fault, like an angle beyond the joint limits; a fast hand is the
   // runaway check's
   double max_joint_rate_rad_per_s = 500.0;
-  double watchdog_hold_s = 0.2;  // force stays off this long after an event [s]
+  double watchdog_hold_s = 0.2;               // force stays off this long after an event [s]
   WallClock wall_clock = &monotonic_seconds;  // times the period and the compute
   // a joint-level device (the delta) is run through a KinematicDevice with these
   // (gravity_compensation and max_joint_rate_rad_per_s above too)
