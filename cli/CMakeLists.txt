@@ -18,6 +18,11 @@ add_library(hapto_cli STATIC
   json.cpp
   evaluate_command.cpp
   passivity_command.cpp
+  passivity/device.cpp
+  passivity/one_dof.cpp
+  passivity/passivity_setup.cpp
+  passivity/scene.cpp
+  passivity/sweep.cpp
   replay_command.cpp
   run_command.cpp
   run_health.cpp
