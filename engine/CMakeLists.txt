@@ -20,6 +20,7 @@ hapto_library(engine
   src/haptics/haptic_bodies.cpp
   src/haptics/haptic_loop.cpp
   src/haptics/haptic_loop_thread.cpp
+  src/haptics/haptic_model.cpp
   src/haptics/haptic_world.cpp
   src/haptics/passivity_control.cpp
   src/haptics/proxy.cpp

@@ -6,7 +6,8 @@ hapto_test(engine_tests hapto::engine
   broadphase_test.cpp
   device_safety_test.cpp
   ideal_device_loop_test.cpp
-  guard_test.cpp)
+  guard_test.cpp
+  haptic_world_test.cpp)
 
 # the dual-rate engine: Bullet beside the haptic loop, recording and replay
 hapto_test(dual_rate_tests hapto::engine dual_rate_test.cpp)

@@ -18,6 +18,7 @@
 
 #include "hapto/device/model/kinematics.hpp"
 #include "hapto/device/model/model_io.hpp"
+#include "hapto/device/sim/ideal_device.hpp"
 #include "hapto/device/sim/sim_device.hpp"
 #include "hapto/engine/haptics/haptic_loop.hpp"
 
@@ -258,17 +259,41 @@ TEST(HapticLoop, GripperTorqueFromTheFingerForce) {
   HapticLoopDef def = virtual_time_def();
   def.gripper_lever_m = 0.02;
   HapticLoop loop(dev, world, def);
-  loop.inbox().write(HapticInput{2.0});
+  loop.exchange().input.write(HapticInput{2.0});
   loop.tick();
   EXPECT_NEAR(dev.last_sent().gripper_tau, 0.04, 1e-12);
-  loop.inbox().write(HapticInput{1000.0});
+  loop.exchange().input.write(HapticInput{1000.0});
   loop.tick();
   EXPECT_NEAR(dev.last_sent().gripper_tau, delta7().gripper_torque_peak, 1e-12);
-  loop.inbox().write(HapticInput{std::numeric_limits<double>::quiet_NaN()});
+  loop.exchange().input.write(HapticInput{std::numeric_limits<double>::quiet_NaN()});
   loop.tick();
   EXPECT_EQ(dev.last_sent().gripper_tau, 0.0);
   EXPECT_TRUE(dev.last_sent().tau.isZero(0.0));
   EXPECT_EQ(loop.counters().non_finite, 1u);
+}
+
+}  // namespace
+}  // namespace hapto::engine
+
+namespace hapto::engine {
+namespace {
+
+// a joint-rate limit is the kinematic device's: refused by its HapticLoopDef name on a
+// joint-level device, not asked of a Cartesian one
+TEST(HapticLoop, TheJointRateLimitIsCheckedWhereJointsAre) {
+  HapticLoopDef def;
+  def.max_joint_rate_rad_per_s = 0.0;
+  device::SimDevice joints(delta7());
+  try {
+    HapticLoop loop(joints, plane_below(0.005), def);
+    ADD_FAILURE() << "a zero joint-rate limit was accepted on the delta";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("HapticLoopDef.max_joint_rate_rad_per_s"),
+              std::string::npos)
+        << e.what();
+  }
+  device::IdealDevice cartesian;
+  EXPECT_NO_THROW(HapticLoop(cartesian, plane_below(0.005), def));
 }
 
 }  // namespace

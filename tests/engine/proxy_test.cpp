@@ -109,7 +109,7 @@ TEST(Proxy, SlidingOnAPrimitiveSphereFollowsItsSurface) {
 TEST(Proxy, SlidingOnAMillionTriangleSphereAtRealScaleKeepsContact) {
   const double R = 0.05, depth = 0.002, K = 1000.0;
   const HapticWorld w = world_with_mesh(make_icosphere(R, 8));
-  const MeshBvh& bvh = *w.def().meshes[0].bvh;
+  const MeshBvh& bvh = *w.model().mesh(0).bvh;
   ASSERT_GT(bvh.mesh().triangles.size(), 1000000u);
   ProxyState s;
   approach(w, s, {0.0, 0.0, R + 0.01}, {0.0, 0.0, R - depth});
@@ -345,7 +345,7 @@ TEST(SphereProxy, RestsOneRadiusAboveTheSurface) {
 TEST(SphereProxy, SlidesOnAMillionTrianglesAtRealScale) {
   const double R = 0.05, depth = 0.002, r = 0.001, K = 1000.0;
   const HapticWorld w = world_with_mesh(make_icosphere(R, 8));
-  const MeshBvh& bvh = *w.def().meshes[0].bvh;
+  const MeshBvh& bvh = *w.model().mesh(0).bvh;
   ProxyDef def;
   def.radius = r;
   ProxyState s;

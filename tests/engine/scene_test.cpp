@@ -40,13 +40,13 @@ TEST(Scenes, DefaultIsASmallMedicalScene) {
   EXPECT_TRUE(object(m.def, "organ").material.force_shading);
   EXPECT_TRUE(object(m.def, "instrument").body.dynamic);
   EXPECT_EQ(m.def.walls.size(), 1u);
-  EXPECT_EQ(m.world->object_count(), 3);
+  EXPECT_EQ(m.haptic_model->object_count(), 3);
   EXPECT_EQ(m.def.run.hand.size(), 5u);
   // the device's workspace centre maps 4.5 cm above the organ's centre
   const Eigen::Vector3d c = m.def.workspace.offset + Eigen::Vector3d(0.045, 0.0, 0.005);
   EXPECT_NEAR(c.z(), 0.045, 1e-12);
   // a segment from above the centre down hits the organ first
-  const WorldHit h = m.world->cast(c, Eigen::Vector3d(0, 0, -0.1));
+  const WorldHit h = HapticWorld(m.haptic_model).cast(c, Eigen::Vector3d(0, 0, -0.1));
   ASSERT_TRUE(h.hit);
   EXPECT_EQ(h.object, m.objects[0].world_index);
 }
@@ -73,7 +73,7 @@ TEST(Scenes, PegInHoleHasHalfAMillimetreClearance) {
   EXPECT_NEAR(hole_y - 2.0 * peg.primitive.half_extent.y(), 0.0005, 1e-9);
   EXPECT_TRUE(peg.body.dynamic);
   // a segment straight down the hole's axis meets nothing of the plate
-  EXPECT_FALSE(m.world->cast({0.0, 0.0, 0.01}, {0.0, 0.0, -0.01}).hit);
+  EXPECT_FALSE(HapticWorld(m.haptic_model).cast({0.0, 0.0, 0.01}, {0.0, 0.0, -0.01}).hit);
 }
 
 TEST(Scenes, WallAndThinShell) {

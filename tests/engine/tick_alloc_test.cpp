@@ -215,7 +215,7 @@ TEST(HapticTick, AllocatesNothingWithMovingBodiesAndARecorder) {
     poses.body[0].X_WB = box.X_WS;
     poses.body[0].X_WB.translation().x() += 0.002 * std::sin(0.01 * k);
     poses.body[0].v_WB = Eigen::Vector3d(0.02 * std::cos(0.01 * k), 0, 0);
-    loop->bodies().poses_inbox().write(poses);
+    loop->exchange().body_poses.write(poses);
     loop->tick();
     dev.advance(1e-3);
   };

@@ -160,8 +160,7 @@ render::RenderModelDef render_model_for(const engine::SceneModel& scene,
       mesh.texture = texture_of(o, tex->texture_file);
       mesh.closed = w < 0 || scene.objects[i].clean.open_edges == 0;
     } else if (w >= 0) {
-      const engine::TriangleMesh& tm =
-          scene.world->def().meshes[static_cast<std::size_t>(w)].bvh->mesh();
+      const engine::TriangleMesh& tm = scene.haptic_model->mesh(w).bvh->mesh();
       mesh.geometry = geometry_of(tm);
       mesh.closed = scene.objects[i].clean.open_edges == 0;
     } else {

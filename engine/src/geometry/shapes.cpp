@@ -116,8 +116,13 @@ SurfaceHit plane(const Eigen::Vector3d& a, const Eigen::Vector3d& d) {
 }  // namespace
 
 SurfacePoint closest_on_primitive(const PrimitiveDef& s, const Eigen::Vector3d& p_W) noexcept {
+  return closest_on_primitive(s, s.X_WS, p_W);
+}
+
+SurfacePoint closest_on_primitive(const PrimitiveDef& s, const Eigen::Isometry3d& X_WS,
+                                  const Eigen::Vector3d& p_W) noexcept {
   // in the shape frame: signed distance, gradient, surface point
-  const Eigen::Vector3d p = s.X_WS.inverse() * p_W;
+  const Eigen::Vector3d p = X_WS.inverse() * p_W;
   SurfacePoint out;
   Eigen::Vector3d n = Eigen::Vector3d::UnitZ();
   double d = 0.0;
@@ -160,16 +165,21 @@ SurfacePoint closest_on_primitive(const PrimitiveDef& s, const Eigen::Vector3d& 
     }
   }
   out.signed_distance = d;
-  out.normal = s.X_WS.linear() * n;
+  out.normal = X_WS.linear() * n;
   out.point = p_W - d * out.normal;
   return out;
 }
 
 SurfaceHit cast_primitive(const PrimitiveDef& s, const Eigen::Vector3d& a_W,
                           const Eigen::Vector3d& b_W) noexcept {
+  return cast_primitive(s, s.X_WS, a_W, b_W);
+}
+
+SurfaceHit cast_primitive(const PrimitiveDef& s, const Eigen::Isometry3d& X_WS,
+                          const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_W) noexcept {
   // into the shape frame, cast, normal back to the world
-  const Eigen::Vector3d a = s.X_WS.inverse() * a_W;
-  const Eigen::Vector3d d = s.X_WS.linear().transpose() * (b_W - a_W);
+  const Eigen::Vector3d a = X_WS.inverse() * a_W;
+  const Eigen::Vector3d d = X_WS.linear().transpose() * (b_W - a_W);
   SurfaceHit h;
   switch (s.kind) {
     case ShapeKind::sphere:
@@ -185,7 +195,7 @@ SurfaceHit cast_primitive(const PrimitiveDef& s, const Eigen::Vector3d& a_W,
       h = plane(a, d);
       break;
   }
-  if (h.hit) h.normal = s.X_WS.linear() * h.normal;
+  if (h.hit) h.normal = X_WS.linear() * h.normal;
   return h;
 }
 

@@ -19,8 +19,12 @@ Eigen::Vector3d rotation_vector(const Eigen::Matrix3d& R) {
 
 }  // namespace
 
-HapticBodies::HapticBodies(std::vector<HapticBodyLink> links, GraspDef grasp)
-    : links_(std::move(links)), grasp_(grasp) {
+HapticBodies::HapticBodies(std::vector<HapticBodyLink> links, GraspDef grasp,
+                           HapticExchange& exchange)
+    : links_(std::move(links)),
+      grasp_(grasp),
+      poses_in_(exchange.body_poses),
+      impulses_out_(exchange.body_impulses) {
   if (links_.size() > static_cast<std::size_t>(kMaxHapticBodies)) {
     throw std::invalid_argument("HapticBodies: more than kMaxHapticBodies dynamic bodies");
   }

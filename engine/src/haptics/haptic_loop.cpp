@@ -10,6 +10,10 @@
 namespace hapto::engine {
 
 device::KinematicDeviceDef kinematic_def_of(const HapticLoopDef& def) {
+  // (checked here, so that the error names the field the caller set)
+  if (!(def.max_joint_rate_rad_per_s > 0.0)) {
+    throw std::invalid_argument("HapticLoopDef.max_joint_rate_rad_per_s must be positive");
+  }
   device::KinematicDeviceDef k;
   k.gravity_compensation = def.gravity_compensation;
   k.gripper_lever_m = def.gripper_lever_m;
@@ -17,19 +21,23 @@ device::KinematicDeviceDef kinematic_def_of(const HapticLoopDef& def) {
   return k;
 }
 
-HapticLoop::HapticLoop(device::HapticDevice& device, const HapticWorld& world, HapticLoopDef def)
-    : HapticLoop(nullptr, &device, world, def) {}
+HapticLoop::HapticLoop(device::HapticDevice& device, const HapticWorld& world, HapticLoopDef def,
+                       HapticExchange* exchange)
+    : HapticLoop(nullptr, &device, world, def, exchange) {}
 
-HapticLoop::HapticLoop(device::Device& joints, const HapticWorld& world, HapticLoopDef def)
+HapticLoop::HapticLoop(device::Device& joints, const HapticWorld& world, HapticLoopDef def,
+                       HapticExchange* exchange)
     : HapticLoop(std::make_unique<device::KinematicDevice>(joints, kinematic_def_of(def)), nullptr,
-                 world, def) {}
+                 world, def, exchange) {}
 
 HapticLoop::HapticLoop(std::unique_ptr<device::KinematicDevice> owned, device::HapticDevice* device,
-                       const HapticWorld& world, HapticLoopDef def)
+                       const HapticWorld& world, HapticLoopDef def, HapticExchange* exchange)
     : owned_device_(std::move(owned)),
       device_(device ? *device : *owned_device_),
       world_(world),
-      bodies_(def.bodies, def.grasp),
+      owned_exchange_(exchange ? nullptr : std::make_unique<HapticExchange>()),
+      exchange_(exchange ? *exchange : *owned_exchange_),
+      bodies_(def.bodies, def.grasp, exchange_),
       def_(def),
       period_s_(1.0 / def.rate_hz) {
   if (!(def_.rate_hz >= 500.0 && def_.rate_hz <= 4000.0)) {
@@ -37,9 +45,6 @@ HapticLoop::HapticLoop(std::unique_ptr<device::KinematicDevice> owned, device::H
   }
   if (!(def_.workspace.scale > 0.0)) {
     throw std::invalid_argument("HapticLoopDef.workspace.scale must be positive");
-  }
-  if (!(def_.max_joint_rate_rad_per_s > 0.0)) {
-    throw std::invalid_argument("HapticLoopDef.max_joint_rate_rad_per_s must be positive");
   }
   check(def_.passivity);
   pc_.def = def_.passivity;
@@ -81,7 +86,7 @@ void HapticLoop::tick() noexcept {
 
 void HapticLoop::read_stage(TickData& k) noexcept {
   const bool read_ok = device_.read(k.sample);
-  inbox_.read(input_);
+  exchange_.input.read(input_);
   // a failed read or a link fault: no sample at all
   if (!read_ok || (k.sample.status & (device::kStatusLinkFault | device::kStatusWatchdog))) {
     ++counters_.device_faults;
@@ -223,7 +228,7 @@ void HapticLoop::publish_stage(TickData& k) noexcept {
   state_.force_scale = k.scale;
   state_.passivity_energy_j = pc_.energy_j;
   state_.passivity_damping = pc_.damping_n_s_per_m;
-  mailbox_.write(state_);
+  exchange_.state.write(state_);
 }
 
 void HapticLoop::record_stage(const TickData& k) noexcept {

@@ -47,11 +47,12 @@ Engine::Engine(const SceneModel& scene, std::unique_ptr<device::KinematicDevice>
   } else {
     def_.haptic.bodies.clear();
   }
-  loop_ = std::make_unique<HapticLoop>(device_, *scene_.world, def_.haptic);
+  loop_ = std::make_unique<HapticLoop>(device_, HapticWorld(scene_.haptic_model), def_.haptic,
+                                       &exchange_);
   // the haptic side starts from the bodies' initial poses
   if (physics_) {
     physics_->write_poses(poses_);
-    loop_->bodies().poses_inbox().write(poses_);
+    exchange_.body_poses.write(poses_);
   }
 }
 
@@ -80,10 +81,10 @@ void Engine::drain_recording() noexcept {
 void Engine::physics_step() noexcept {
   const double t0 = monotonic_seconds();
   // the impulse sums the hand has given so far; the step applies what is new
-  loop_->bodies().impulses_outbox().read(impulses_);
+  exchange_.body_impulses.read(impulses_);
   physics_->step(&impulses_);
   physics_->write_poses(poses_);
-  loop_->bodies().poses_inbox().write(poses_);
+  exchange_.body_poses.write(poses_);
   ++counters_.physics_steps;
   steps_now_.store(counters_.physics_steps, std::memory_order_relaxed);
   if (recorder_) recorder_->push_step({physics_->steps(), impulses_.tick});
@@ -91,7 +92,7 @@ void Engine::physics_step() noexcept {
 }
 
 void Engine::take_haptic_state() noexcept {
-  if (!loop_->mailbox().read(haptic_state_) || !trace_) return;
+  if (!exchange_.state.read(haptic_state_) || !trace_) return;
   try {
     trace_(haptic_state_);
   } catch (...) {

@@ -127,7 +127,7 @@ PhysicsWorld::PhysicsWorld(const SceneModel& scene, PhysicsDef def)
     MassProperties mp;
     if (obj.source != ObjectDef::Source::primitive) {
       if (info.world_index >= 0) {
-        mesh = scene.world->def().meshes[static_cast<std::size_t>(info.world_index)].bvh->mesh();
+        mesh = scene.haptic_model->mesh(info.world_index).bvh->mesh();
       } else {
         mesh = object_mesh(sd, obj, nullptr);
       }

@@ -113,7 +113,7 @@ ReplayResult replay(const SceneModel& scene, const Recording& rec, EngineDef def
       ++out.steps;
       if (physics->steps() == r.poses_step) {
         physics->write_poses(poses);
-        loop.bodies().poses_inbox().write(poses);
+        loop.exchange().body_poses.write(poses);
       }
     }
     loop.tick();

@@ -277,7 +277,7 @@ SceneModel compile_scene(const SceneDef& def) {
   }
   warn_bodies(model);
   wd.walls = def.walls;
-  model.world = std::make_shared<const HapticWorld>(std::move(wd));
+  model.haptic_model = std::make_shared<const HapticModel>(std::move(wd));
   return model;
 }
 

@@ -44,9 +44,14 @@ struct SurfacePoint {
   Eigen::Vector3d normal = Eigen::Vector3d::Zero();
 };
 SurfacePoint closest_on_primitive(const PrimitiveDef& s, const Eigen::Vector3d& p_W) noexcept;
+// the same with the shape placed at X_WS instead of s.X_WS
+SurfacePoint closest_on_primitive(const PrimitiveDef& s, const Eigen::Isometry3d& X_WS,
+                                  const Eigen::Vector3d& p_W) noexcept;
 
 // where a -> b first enters the primitive (a outside)
 SurfaceHit cast_primitive(const PrimitiveDef& s, const Eigen::Vector3d& a,
                           const Eigen::Vector3d& b) noexcept;
+SurfaceHit cast_primitive(const PrimitiveDef& s, const Eigen::Isometry3d& X_WS,
+                          const Eigen::Vector3d& a, const Eigen::Vector3d& b) noexcept;
 
 }  // namespace hapto::engine

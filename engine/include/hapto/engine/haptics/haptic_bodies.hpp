@@ -15,6 +15,7 @@
 
 #include "hapto/core/triple_buffer.hpp"
 #include "hapto/engine/haptics/body_exchange.hpp"
+#include "hapto/engine/haptics/haptic_exchange.hpp"
 #include "hapto/engine/haptics/haptic_world.hpp"
 #include "hapto/engine/haptics/proxy.hpp"
 
@@ -51,7 +52,8 @@ struct CouplingForce {
 
 class HapticBodies {
  public:
-  HapticBodies(std::vector<HapticBodyLink> links, GraspDef grasp);
+  // poses come in and impulse sums go out through the exchange (which outlives this)
+  HapticBodies(std::vector<HapticBodyLink> links, GraspDef grasp, HapticExchange& exchange);
 
   int count() const noexcept { return static_cast<int>(links_.size()); }
   // body index of a world object (-1: static)
@@ -74,8 +76,6 @@ class HapticBodies {
   }
   std::uint64_t poses_step() const noexcept { return poses_.step; }
 
-  TripleBuffer<BodyPoses>& poses_inbox() noexcept { return poses_in_; }
-  TripleBuffer<BodyImpulses>& impulses_outbox() noexcept { return impulses_out_; }
   const BodyImpulses& impulses() const noexcept { return impulses_; }
 
  private:
@@ -83,8 +83,8 @@ class HapticBodies {
   GraspDef grasp_;
   BodyPoses poses_;
   BodyImpulses impulses_;
-  TripleBuffer<BodyPoses> poses_in_;
-  TripleBuffer<BodyImpulses> impulses_out_;
+  TripleBuffer<BodyPoses>& poses_in_;
+  TripleBuffer<BodyImpulses>& impulses_out_;
   // grasp state
   int grasped_ = -1;
   int released_ = -1;  // released body, felt again once the tool has left it

@@ -28,6 +28,7 @@
 #include "hapto/device/haptic_device.hpp"
 #include "hapto/device/kinematic_device.hpp"
 #include "hapto/engine/haptics/haptic_bodies.hpp"
+#include "hapto/engine/haptics/haptic_exchange.hpp"
 #include "hapto/engine/haptics/haptic_world.hpp"
 #include "hapto/engine/haptics/passivity_control.hpp"
 #include "hapto/engine/haptics/proxy.hpp"
@@ -74,31 +75,6 @@ struct HapticLoopDef {
   GraspDef grasp;
 };
 
-// what other threads send the haptic thread (latest value wins)
-struct HapticInput {
-  double gripper_force_n = 0.0;  // squeeze the fingers feel (e.g. from a grasp) [N]
-};
-
-// what the haptic thread publishes each tick (for the physics/graphics thread)
-struct HapticState {
-  double t = 0.0;
-  std::uint64_t tick = 0;
-  Eigen::Vector3d tool_W = Eigen::Vector3d::Zero();
-  Eigen::Vector3d tool_v_W = Eigen::Vector3d::Zero();  // [m/s]
-  Eigen::Vector3d proxy_W = Eigen::Vector3d::Zero();
-  Eigen::Vector3d force_W = Eigen::Vector3d::Zero();  // on the hand [N]
-  Eigen::Vector3d tau = Eigen::Vector3d::Zero();      // commanded joint torques [N m]
-  double gripper_angle = 0.0;                         // [rad]
-  double gripper_tau = 0.0;                           // commanded gripper torque [N m]
-  bool in_contact = false;
-  bool force_enabled = false;
-  int grasped_body = -1;            // body held by the gripper (-1: none)
-  std::uint64_t poses_step = 0;     // physics step of the body poses this tick used
-  double force_scale = 0.0;         // ramps and clipping applied to the force
-  double passivity_energy_j = 0.0;  // observed energy into the environment (PC on) [J]
-  double passivity_damping = 0.0;   // the damping the controller added this tick [N s/m]
-};
-
 struct LoopCounters {
   std::uint64_t ticks = 0;
   std::uint64_t missed_deadlines = 0;
@@ -120,10 +96,13 @@ struct RealtimeReport {
 
 class HapticLoop {
  public:
-  // on a Cartesian device that outlives the loop
-  HapticLoop(device::HapticDevice& device, const HapticWorld& world, HapticLoopDef def = {});
+  // on a Cartesian device that outlives the loop; talking through `exchange` (which
+  // outlives it too) or, without one, through its own
+  HapticLoop(device::HapticDevice& device, const HapticWorld& world, HapticLoopDef def = {},
+             HapticExchange* exchange = nullptr);
   // on a joint-level device (the delta), through a KinematicDevice made from def
-  HapticLoop(device::Device& joints, const HapticWorld& world, HapticLoopDef def = {});
+  HapticLoop(device::Device& joints, const HapticWorld& world, HapticLoopDef def = {},
+             HapticExchange* exchange = nullptr);
   ~HapticLoop();
   HapticLoop(const HapticLoop&) = delete;
   HapticLoop& operator=(const HapticLoop&) = delete;
@@ -174,9 +153,8 @@ class HapticLoop {
   const HapticWorld& world() const noexcept { return world_; }
   HapticBodies& bodies() noexcept { return bodies_; }
   const HapticBodies& bodies() const noexcept { return bodies_; }
-  // latest state for other threads, and their inputs to the tick
-  TripleBuffer<HapticState>& mailbox() noexcept { return mailbox_; }
-  TripleBuffer<HapticInput>& inbox() noexcept { return inbox_; }
+  // the mailboxes to and from other threads
+  HapticExchange& exchange() noexcept { return exchange_; }
 
   // record every tick (set before start(); the recorder outlives the loop's run)
   void set_recorder(Recorder* recorder) noexcept { recorder_ = recorder; }
@@ -207,7 +185,7 @@ class HapticLoop {
 
   // on `device`, or (nullptr) on the owned one
   HapticLoop(std::unique_ptr<device::KinematicDevice> owned, device::HapticDevice* device,
-             const HapticWorld& world, HapticLoopDef def);
+             const HapticWorld& world, HapticLoopDef def, HapticExchange* exchange);
 
   // the stages of a tick, in order
   void read_stage(TickData& k) noexcept;
@@ -239,6 +217,8 @@ class HapticLoop {
   std::unique_ptr<device::KinematicDevice> owned_device_;  // over a joint-level device
   device::HapticDevice& device_;
   HapticWorld world_;
+  std::unique_ptr<HapticExchange> owned_exchange_;  // when none was given
+  HapticExchange& exchange_;
   HapticBodies bodies_;
   HapticLoopDef def_;
   PassivityController pc_;
@@ -250,8 +230,6 @@ class HapticLoop {
   LoopCounters counters_;
   DurationHistogram compute_, period_;
   RealtimeReport rt_;
-  TripleBuffer<HapticState> mailbox_;
-  TripleBuffer<HapticInput> inbox_;
   HapticInput input_;
   device::ToolCommand last_command_;
   double t_start_ = -1.0;        // device time of the first tick [s]

@@ -2,11 +2,11 @@
 //
 // Two threads in real time: the haptic thread (HapticLoop) and a physics/graphics thread
 // that steps Bullet at a fixed step and hands a snapshot to the frame sink at the frame
-// rate. They share nothing but latest-value mailboxes: body poses one way, impulse sums
-// and the haptic state the other; the haptic thread never waits, and a stalled physics
-// thread only makes the bodies stand still for the hand. In virtual time one thread runs
-// both on a fixed interleaving (physics steps as their time comes due after each haptic
-// tick), which is repeatable bit for bit.
+// rate. They share nothing but the latest-value mailboxes of one HapticExchange the engine
+// owns: body poses one way, impulse sums and the haptic state the other. The haptic
+// thread never waits, and a stalled physics thread only makes the bodies stand still for
+// the hand. In virtual time one thread runs both on a fixed interleaving (physics steps
+// as their time comes due after each haptic tick), which is repeatable bit for bit.
 #pragma once
 
 #include <atomic>
@@ -111,6 +111,7 @@ class Engine {
   device::HapticDevice& device_;
   EngineDef def_;
   std::unique_ptr<PhysicsWorld> physics_;
+  HapticExchange exchange_;  // every mailbox between the two threads
   std::unique_ptr<HapticLoop> loop_;
   std::unique_ptr<DurationHistogram> step_time_;
   std::unique_ptr<Recorder> recorder_;

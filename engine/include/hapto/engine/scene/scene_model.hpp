@@ -29,7 +29,7 @@ struct SceneObjectInfo {
 
 struct SceneModel {
   SceneDef def;
-  std::shared_ptr<const HapticWorld> world;
+  std::shared_ptr<const HapticModel> haptic_model;
   std::vector<SceneObjectInfo> objects;  // as in def.objects
   std::vector<std::string> warnings;     // FILE:LINE:COLUMN: message
 };
