@@ -22,6 +22,7 @@ fi
 flags="-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined"
 cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
       -DHAPTO_WERROR=OFF -DHAPTO_BUILD_TESTS=OFF -DHAPTO_BUILD_BENCH=OFF -DHAPTO_BUILD_FUZZ=ON \
+      -DHAPTO_WITH_PYTHON=OFF \
       -DCMAKE_CXX_FLAGS="$flags" >/dev/null
 cmake --build "$dir" -j"$jobs" --target "${targets[@]}"
 

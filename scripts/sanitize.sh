@@ -51,8 +51,11 @@ case "$kind" in
 esac
 dir=build-$kind
 # warnings are errors in the normal build; sanitizer builds of libstdc++ raise false
-# maybe-uninitialized warnings, so they only warn here
+# maybe-uninitialized warnings, so they only warn here. The Python module is left out: an
+# instrumented extension cannot load into the uninstrumented python3 (the sanitizer's
+# runtime must come first); the C++ it binds is what these builds test.
 cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DHAPTO_WERROR=OFF -DHAPTO_BUILD_BENCH=OFF \
+      -DHAPTO_WITH_PYTHON=OFF \
       -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="$opt -DNDEBUG" \
       -DCMAKE_EXE_LINKER_FLAGS="$flags" >/dev/null
 if [ ${#targets[@]} -gt 0 ]; then
