@@ -1,5 +1,6 @@
-# hapto::engine, in four layers, each using only those above it:
+# hapto::engine, in five layers, each using only those above it:
 #   geometry/  meshes, the Embree BVH, shapes, the FCL broadphase, mass properties
+#   soft/      deformable bodies: tet meshes, the co-rotational FEM, the implicit step
 #   haptics/   the haptic world, proxy, contact force, passivity control, the haptic loop
 #   scene/     scene files, mesh import, compiling a scene into its worlds
 #   runtime/   the dual-rate engine: the haptic thread beside Bullet physics, replay
@@ -17,6 +18,12 @@ hapto_library(engine
   src/geometry/shapes.cpp
   src/geometry/triangle_mesh.cpp
   src/geometry/world_broadphase.cpp
+  src/soft/corotational_fem.cpp
+  src/soft/soft_body.cpp
+  src/soft/soft_material.cpp
+  src/soft/soft_validation.cpp
+  src/soft/tet_lattice.cpp
+  src/soft/tet_mesh.cpp
   src/haptics/haptic_bodies.cpp
   src/haptics/haptic_loop.cpp
   src/haptics/haptic_loop_thread.cpp

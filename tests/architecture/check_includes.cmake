@@ -3,7 +3,7 @@
 #   cmake -DSOURCE_DIR=<repo> -P tests/architecture/check_includes.cmake
 # A module includes only its own headers and those of the modules below it:
 #   core <- device <- engine <- render (none of these) <- view, lab <- cli
-# and inside engine the layers go one way: geometry <- haptics <- scene <- runtime.
+# and inside engine the layers go one way: geometry <- soft <- haptics <- scene <- runtime.
 # Also: no GL or EGL outside render/ and view/; render/ includes nothing of engine/.
 cmake_minimum_required(VERSION 3.25)
 
@@ -14,7 +14,7 @@ set(allowed_render core render)
 set(allowed_view core device engine render view)
 set(allowed_lab core device engine render lab)
 set(allowed_cli core device engine render view lab)
-set(engine_layers geometry haptics scene runtime)
+set(engine_layers geometry soft haptics scene runtime)
 
 set(violations "")
 foreach(module core device engine render view lab cli)

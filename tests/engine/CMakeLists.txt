@@ -23,3 +23,12 @@ target_link_libraries(fcl_oracle_tests PRIVATE fcl)
 # mesh import: readers, cleaning figures, the robustness run over assimp's test models
 hapto_test(mesh_import_tests hapto::engine mesh_import_test.cpp mesh_import_robustness_test.cpp
            mesh_import_refs_test.cpp)
+
+# soft bodies: the tet meshes, the co-rotational FEM against elasticity theory, the step
+hapto_test(soft_tests hapto::engine
+  soft/tet_mesh_test.cpp
+  soft/tet_lattice_test.cpp
+  soft/fem_test.cpp
+  soft/beam_test.cpp
+  soft/hertz_test.cpp
+  soft/soft_body_test.cpp)

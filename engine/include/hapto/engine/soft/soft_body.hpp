@@ -1,0 +1,105 @@
+// soft_body.hpp: a deformable body on a tet mesh, stepped by backward Euler.
+//
+//   SoftBodyDef def;                 // material, gravity, limits: defaults as Box2D's defs
+//   SoftBody body(mesh, def);        // throws hapto::InputError on a bad mesh or material
+//   body.fix_below_z(0.001);         // or fix_in_box, fix_nodes
+//   body.step(0.001);                // never throws; a blow-up freezes the body
+//
+// One step (docs/soft.md), h = dt, K the co-rotated stiffness at the step's start:
+//   ((1 + h alpha) M + (h^2 + h beta) K) v1 = M v0 + h (f_elastic(x0) + f_ext + M g)
+//   x1 = x0 + h v1
+// with the fixed nodes' rows and columns held at v = 0. The matrix has one pattern for the
+// body's life: analysed once, factorized each step (SimplicialLDLT).
+//
+// A step whose state goes non-finite, whose solve fails, whose fastest node exceeds
+// max_speed_m_s or whose energy exceeds the limit is undone: the body keeps its last good
+// positions at rest, is frozen (later steps do nothing) and counts a fault.
+#pragma once
+
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "hapto/engine/soft/corotational_fem.hpp"
+#include "hapto/engine/soft/soft_material.hpp"
+#include "hapto/engine/soft/tet_mesh.hpp"
+
+namespace hapto::engine {
+
+struct SoftBodyDef {
+  SoftMaterialDef material;
+  // one per element to override material (stiff inclusions); empty = material everywhere
+  std::vector<SoftMaterialDef> element_materials;
+  Eigen::Vector3d gravity_m_s2 = Eigen::Vector3d(0.0, 0.0, -9.81);
+  bool corotational = true;      // false: linear elasticity (small rotations only)
+  double max_speed_m_s = 100.0;  // a node faster than this is a blow-up
+  // kinetic + elastic energy above this is a blow-up [J]; <= 0: 1/2 m max_speed^2
+  double max_energy_j = 0.0;
+  std::string name = "soft body";  // for errors
+};
+
+enum class SoftFault : std::uint8_t { none, bad_step, solve_failed, non_finite, too_fast, energy };
+const char* to_string(SoftFault fault) noexcept;
+
+class SoftBody {
+ public:
+  SoftBody(TetMesh mesh, const SoftBodyDef& def);
+
+  // fixed nodes (held where they are, at zero velocity); each adds to those fixed before
+  void fix_below_z(double z_m);
+  void fix_in_box(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi);
+  void fix_nodes(const std::vector<std::uint32_t>& nodes);  // InputError if out of range
+  std::size_t fixed_count() const noexcept;
+  bool is_fixed(std::size_t node) const noexcept { return fixed_[3 * node]; }
+
+  // an external force on a node, held until changed [N]
+  void set_external_force(std::size_t node, const Eigen::Vector3d& f_n) noexcept;
+  void clear_external_forces() noexcept;
+
+  void step(double dt_s) noexcept;
+
+  const Eigen::VectorXd& positions() const noexcept { return x_; }  // x, y, z per node
+  const Eigen::VectorXd& velocities() const noexcept { return v_; }
+  Eigen::Vector3d position(std::size_t node) const noexcept {
+    return x_.segment<3>(3 * static_cast<Eigen::Index>(node));
+  }
+  // for tests and for the state a scene starts in; non-finite values are refused (false)
+  bool set_state(const Eigen::VectorXd& x, const Eigen::VectorXd& v) noexcept;
+
+  double kinetic_energy() const noexcept;
+  double elastic_energy() const noexcept { return fem_.elastic_energy(x_); }
+  double mass_kg() const noexcept { return fem_.lumped_mass().sum() / 3.0; }
+
+  bool frozen() const noexcept { return frozen_; }
+  std::uint64_t faults() const noexcept { return faults_; }
+  SoftFault last_fault() const noexcept { return last_fault_; }
+  std::uint64_t steps() const noexcept { return steps_; }
+  double last_step_ms() const noexcept { return last_step_ms_; }
+  // time of the last step's parts [ms]: rotations + assembly, factorization + solve
+  double last_assembly_ms() const noexcept { return last_assembly_ms_; }
+  double last_solve_ms() const noexcept { return last_solve_ms_; }
+
+  const CorotationalFem& fem() const noexcept { return fem_; }
+  const TetMesh& mesh() const noexcept { return fem_.mesh(); }
+
+ private:
+  void fault(SoftFault why, const Eigen::VectorXd& x0) noexcept;
+  void constraints_changed();
+
+  SoftBodyDef def_;
+  CorotationalFem fem_;
+  Eigen::VectorXd x_, v_, f_ext_, force_, rhs_, v_next_;
+  SparseMatrixd k_, a_;
+  ConstrainedSolver solver_;
+  std::vector<bool> fixed_;
+  double energy_limit_ = 0.0;
+  bool frozen_ = false;
+  std::uint64_t faults_ = 0, steps_ = 0;
+  SoftFault last_fault_ = SoftFault::none;
+  double last_step_ms_ = 0.0, last_assembly_ms_ = 0.0, last_solve_ms_ = 0.0;
+};
+
+}  // namespace hapto::engine

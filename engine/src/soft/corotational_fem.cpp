@@ -1,0 +1,277 @@
+// corotational_fem.cpp: element stiffness, rotations, assembly into a fixed pattern, and the
+// held-value sparse solve.
+#include "hapto/engine/soft/corotational_fem.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/Dense>
+#include <Eigen/Geometry>
+
+#include "hapto/core/errors.hpp"
+
+namespace hapto::engine {
+
+namespace {
+
+// the 4-point rule on a tetrahedron (degree 2), weights 1/4 of the volume each
+constexpr double kQa = 0.5854101966249685, kQb = 0.1381966011250105;
+
+// the element's reference stiffness: K_ab = sum_q w_q [mu (g_a . g_b) I + mu g_b g_a^T +
+// lambda g_a g_b^T], g_a the gradient of N_a at the point
+Eigen::MatrixXd reference_stiffness(const TetMesh& mesh, std::size_t e, const SoftMaterialDef& m) {
+  const int n = mesh.nodes_per_element();
+  const auto el = mesh.element(e);
+  const double mu = m.lame_mu(), lambda = m.lame_lambda();
+  Eigen::MatrixXd k = Eigen::MatrixXd::Zero(3 * n, 3 * n);
+  const Eigen::Vector4d linear_point(0.25, 0.25, 0.25, 0.25);
+  const Eigen::Vector4d quad_points[4] = {
+      {kQa, kQb, kQb, kQb}, {kQb, kQa, kQb, kQb}, {kQb, kQb, kQa, kQb}, {kQb, kQb, kQb, kQa}};
+  const int points = n == TetMesh::kLinear ? 1 : 4;
+  for (int q = 0; q < points; ++q) {
+    const Eigen::Vector4d& l = n == TetMesh::kLinear ? linear_point : quad_points[q];
+    double dn[TetMesh::kQuadratic][3];
+    tet_shape_gradient(n, l, dn);
+    Eigen::Matrix3d j = Eigen::Matrix3d::Zero();  // dX / d(l1, l2, l3)
+    for (int a = 0; a < n; ++a)
+      for (int c = 0; c < 3; ++c) j.col(c) += dn[a][c] * mesh.nodes()[el[a]];
+    const double weight = j.determinant() / 6.0 / points;  // the point's share of the volume
+    const Eigen::Matrix3d jit = j.inverse().transpose();
+    Eigen::Matrix<double, 3, TetMesh::kQuadratic> g;
+    for (int a = 0; a < n; ++a) g.col(a) = jit * Eigen::Vector3d(dn[a][0], dn[a][1], dn[a][2]);
+    for (int a = 0; a < n; ++a)
+      for (int b = 0; b < n; ++b) {
+        const Eigen::Vector3d ga = g.col(a), gb = g.col(b);
+        k.block<3, 3>(3 * a, 3 * b) +=
+            weight * (mu * ga.dot(gb) * Eigen::Matrix3d::Identity() + mu * gb * ga.transpose() +
+                      lambda * ga * gb.transpose());
+      }
+  }
+  return 0.5 * (k + k.transpose());  // exactly symmetric
+}
+
+Eigen::Matrix3d polar_rotation_svd(const Eigen::Matrix3d& f) {
+  Eigen::JacobiSVD<Eigen::Matrix3d> svd(f, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Matrix3d u = svd.matrixU();
+  const Eigen::Matrix3d v = svd.matrixV();
+  if ((u * v.transpose()).determinant() < 0.0) u.col(2) = -u.col(2);  // no reflection
+  return u * v.transpose();
+}
+
+}  // namespace
+
+CorotationalFem::CorotationalFem(TetMesh mesh, const std::vector<SoftMaterialDef>& materials)
+    : mesh_(std::move(mesh)), materials_(materials) {
+  const std::size_t elements = mesh_.element_count();
+  if (elements == 0) throw InputError(mesh_.source_name(), 0, 0, "elements", "no elements");
+  if (materials_.size() != 1 && materials_.size() != elements)
+    throw InputError(mesh_.source_name(), 0, 0, "materials",
+                     std::to_string(materials_.size()) + " materials for " +
+                         std::to_string(elements) + " elements (one, or one per element)");
+  for (std::size_t i = 0; i < materials_.size(); ++i)
+    check_soft_material(materials_[i], materials_.size() == 1 ? mesh_.source_name()
+                                                              : mesh_.source_name() + ": element " +
+                                                                    std::to_string(i));
+  const int n = mesh_.nodes_per_element();
+  const Eigen::Index dof = dofs();
+  rest_.resize(dof);
+  for (std::size_t i = 0; i < mesh_.node_count(); ++i)
+    rest_.segment<3>(3 * static_cast<Eigen::Index>(i)) = mesh_.nodes()[i];
+  mass_ = Eigen::VectorXd::Zero(dof);
+  k0_.reserve(elements);
+  dm_inverse_.resize(elements);
+  rotation_.assign(elements, Eigen::Matrix3d::Identity());
+  std::vector<Eigen::Triplet<double>> entries;
+  entries.reserve(elements * static_cast<std::size_t>(9 * n * n));
+  for (std::size_t e = 0; e < elements; ++e) {
+    const auto el = mesh_.element(e);
+    k0_.push_back(reference_stiffness(mesh_, e, material(e)));
+    Eigen::Matrix3d dm;
+    for (int c = 0; c < 3; ++c) dm.col(c) = mesh_.nodes()[el[c + 1]] - mesh_.nodes()[el[0]];
+    dm_inverse_[e] = dm.inverse();
+    const double m = material(e).density_kg_m3 * mesh_.volume(e);
+    for (int a = 0; a < n; ++a) {
+      const double share = n == TetMesh::kLinear ? 0.25 : (a < 4 ? 1.0 / 36.0 : 4.0 / 27.0);
+      mass_.segment<3>(3 * static_cast<Eigen::Index>(el[a])).array() += share * m;
+      for (int b = 0; b < n; ++b)
+        for (int r = 0; r < 3; ++r)
+          for (int c = 0; c < 3; ++c)
+            entries.emplace_back(3 * static_cast<int>(el[a]) + r, 3 * static_cast<int>(el[b]) + c,
+                                 0.0);
+    }
+  }
+  pattern_.resize(dof, dof);
+  pattern_.setFromTriplets(entries.begin(), entries.end());
+  pattern_.makeCompressed();
+  const int* outer = pattern_.outerIndexPtr();
+  const int* inner = pattern_.innerIndexPtr();
+  auto place = [&](Eigen::Index row, Eigen::Index col) {
+    const int* first = inner + outer[col];
+    const int* last = inner + outer[col + 1];
+    const int* it = std::lower_bound(first, last, static_cast<int>(row));
+    HAPTO_ASSERT(it != last && *it == row, "an element's entry is in the pattern");
+    return static_cast<Eigen::Index>(it - inner);
+  };
+  diagonal_.resize(static_cast<std::size_t>(dof));
+  for (Eigen::Index i = 0; i < dof; ++i) diagonal_[static_cast<std::size_t>(i)] = place(i, i);
+  block_offset_.resize(elements * static_cast<std::size_t>(3 * n * n));
+  for (std::size_t e = 0; e < elements; ++e) {
+    const auto el = mesh_.element(e);
+    for (int a = 0; a < n; ++a)
+      for (int b = 0; b < n; ++b)
+        for (int c = 0; c < 3; ++c)
+          block_offset_[(e * static_cast<std::size_t>(n * n) +
+                         static_cast<std::size_t>(a * n + b)) *
+                            3 +
+                        static_cast<std::size_t>(c)] = place(3 * el[a], 3 * el[b] + c);
+  }
+}
+
+void CorotationalFem::reset_rotations() noexcept {
+  std::fill(rotation_.begin(), rotation_.end(), Eigen::Matrix3d::Identity());
+}
+
+void CorotationalFem::update_rotations(const Eigen::VectorXd& x) noexcept {
+  long iterations = 0;
+  for (std::size_t e = 0; e < mesh_.element_count(); ++e) {
+    const auto el = mesh_.element(e);
+    Eigen::Matrix3d ds;
+    const Eigen::Vector3d x0 = x.segment<3>(3 * el[0]);
+    for (int c = 0; c < 3; ++c) ds.col(c) = x.segment<3>(3 * el[c + 1]) - x0;
+    const Eigen::Matrix3d f = ds * dm_inverse_[e];
+    if (!f.allFinite()) continue;  // the caller's finiteness check catches it
+    // Mueller, Bender, Chentanez, Macklin 2016: rotate R by the torque of F's columns
+    Eigen::Quaterniond q(rotation_[e]);
+    bool settled = false;
+    for (int it = 0; it < 60; ++it) {
+      ++iterations;
+      const Eigen::Matrix3d r = q.toRotationMatrix();
+      const Eigen::Vector3d torque =
+          r.col(0).cross(f.col(0)) + r.col(1).cross(f.col(1)) + r.col(2).cross(f.col(2));
+      const double scale =
+          std::abs(r.col(0).dot(f.col(0)) + r.col(1).dot(f.col(1)) + r.col(2).dot(f.col(2)));
+      const Eigen::Vector3d omega = torque / (scale + 1e-300);
+      const double w = omega.norm();
+      if (w < 1e-15) {
+        settled = true;
+        break;
+      }
+      q = Eigen::Quaterniond(Eigen::AngleAxisd(w, omega / w)) * q;
+      q.normalize();
+    }
+    rotation_[e] = settled ? q.toRotationMatrix() : polar_rotation_svd(f);
+  }
+  last_iterations_ = static_cast<double>(iterations) /
+                     static_cast<double>(std::max<std::size_t>(1, mesh_.element_count()));
+}
+
+void CorotationalFem::add_elastic_force(const Eigen::VectorXd& x,
+                                        Eigen::VectorXd& f) const noexcept {
+  const int n = mesh_.nodes_per_element();
+  Eigen::VectorXd local(3 * n), force(3 * n);
+  for (std::size_t e = 0; e < mesh_.element_count(); ++e) {
+    const auto el = mesh_.element(e);
+    const Eigen::Matrix3d& r = rotation_[e];
+    for (int a = 0; a < n; ++a)
+      local.segment<3>(3 * a) =
+          r.transpose() * x.segment<3>(3 * el[a]) - rest_.segment<3>(3 * el[a]);
+    force.noalias() = k0_[e] * local;
+    for (int a = 0; a < n; ++a) f.segment<3>(3 * el[a]) -= r * force.segment<3>(3 * a);
+  }
+}
+
+double CorotationalFem::elastic_energy(const Eigen::VectorXd& x) const noexcept {
+  const int n = mesh_.nodes_per_element();
+  Eigen::VectorXd local(3 * n);
+  double energy = 0.0;
+  for (std::size_t e = 0; e < mesh_.element_count(); ++e) {
+    const auto el = mesh_.element(e);
+    const Eigen::Matrix3d& r = rotation_[e];
+    for (int a = 0; a < n; ++a)
+      local.segment<3>(3 * a) =
+          r.transpose() * x.segment<3>(3 * el[a]) - rest_.segment<3>(3 * el[a]);
+    energy += 0.5 * local.dot(k0_[e] * local);
+  }
+  return energy;
+}
+
+void CorotationalFem::assemble_stiffness(SparseMatrixd& k) const noexcept {
+  const int n = mesh_.nodes_per_element();
+  double* values = k.valuePtr();
+  std::fill(values, values + k.nonZeros(), 0.0);
+  for (std::size_t e = 0; e < mesh_.element_count(); ++e) {
+    const Eigen::Matrix3d& r = rotation_[e];
+    const Eigen::MatrixXd& k0 = k0_[e];
+    const Eigen::Index* offset = block_offset_.data() + e * static_cast<std::size_t>(3 * n * n);
+    for (int b = 0; b < n; ++b)
+      for (int a = 0; a < n; ++a) {
+        const Eigen::Matrix3d block = r * k0.block<3, 3>(3 * a, 3 * b) * r.transpose();
+        const Eigen::Index* o = offset + (a * n + b) * 3;
+        for (int c = 0; c < 3; ++c) {
+          values[o[c]] += block(0, c);
+          values[o[c] + 1] += block(1, c);
+          values[o[c] + 2] += block(2, c);
+        }
+      }
+  }
+}
+
+void ConstrainedSolver::analyze(const SparseMatrixd& pattern) {
+  size_ = pattern.rows();
+  ldlt_.analyzePattern(pattern);
+  if (constrained_.size() != static_cast<std::size_t>(size_)) {
+    constrained_.assign(static_cast<std::size_t>(size_), false);
+    zeroed_.clear();
+    unit_.clear();
+  }
+}
+
+void ConstrainedSolver::set_constrained(const SparseMatrixd& p,
+                                        const std::vector<bool>& constrained) {
+  HAPTO_ASSERT(p.rows() == size_ && constrained.size() == static_cast<std::size_t>(size_),
+               "set_constrained after analyze, one flag per degree of freedom");
+  constrained_ = constrained;
+  zeroed_.clear();
+  unit_.clear();
+  for (Eigen::Index col = 0; col < p.outerSize(); ++col)
+    for (int i = p.outerIndexPtr()[col]; i < p.outerIndexPtr()[col + 1]; ++i) {
+      const Eigen::Index row = p.innerIndexPtr()[i];
+      if (!constrained_[static_cast<std::size_t>(row)] &&
+          !constrained_[static_cast<std::size_t>(col)])
+        continue;
+      (row == col ? unit_ : zeroed_).push_back(i);
+    }
+}
+
+bool ConstrainedSolver::solve(SparseMatrixd& a, Eigen::VectorXd& b, const Eigen::VectorXd* held,
+                              Eigen::VectorXd& x) {
+  if (held != nullptr) {
+    Eigen::VectorXd u = Eigen::VectorXd::Zero(size_);
+    for (Eigen::Index i = 0; i < size_; ++i)
+      if (constrained_[static_cast<std::size_t>(i)]) u[i] = (*held)[i];
+    b -= a * u;
+    for (Eigen::Index i = 0; i < size_; ++i)
+      if (constrained_[static_cast<std::size_t>(i)]) b[i] = u[i];
+  } else {
+    for (Eigen::Index i = 0; i < size_; ++i)
+      if (constrained_[static_cast<std::size_t>(i)]) b[i] = 0.0;
+  }
+  double* values = a.valuePtr();
+  for (Eigen::Index i : zeroed_) values[i] = 0.0;
+  for (Eigen::Index i : unit_) values[i] = 1.0;
+  ldlt_.factorize(a);
+  if (ldlt_.info() != Eigen::Success) return false;
+  // positive definite: every pivot of D positive
+  if (!(ldlt_.vectorD().minCoeff() > 0.0)) return false;
+  x = ldlt_.solve(b);
+  return x.allFinite();
+}
+
+bool ConstrainedSolver::resolve(Eigen::VectorXd b, Eigen::VectorXd& x) {
+  for (Eigen::Index i = 0; i < size_; ++i)
+    if (constrained_[static_cast<std::size_t>(i)]) b[i] = 0.0;
+  x = ldlt_.solve(b);
+  return x.allFinite();
+}
+
+}  // namespace hapto::engine

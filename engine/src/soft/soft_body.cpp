@@ -1,0 +1,184 @@
+// soft_body.cpp: the implicit step, the fixed nodes, and the blow-up guard.
+#include "hapto/engine/soft/soft_body.hpp"
+
+#include <chrono>
+#include <cmath>
+
+#include "hapto/core/errors.hpp"
+
+namespace hapto::engine {
+
+namespace {
+
+std::vector<SoftMaterialDef> materials_of(const TetMesh& mesh, const SoftBodyDef& def) {
+  if (def.element_materials.empty()) return {def.material};
+  if (def.element_materials.size() != mesh.element_count())
+    throw InputError(def.name, 0, 0, "element_materials",
+                     std::to_string(def.element_materials.size()) + " materials for " +
+                         std::to_string(mesh.element_count()) + " elements");
+  return def.element_materials;
+}
+
+CorotationalFem make_fem(TetMesh mesh, const SoftBodyDef& def) {
+  check_soft_material(def.material, def.name);
+  std::vector<SoftMaterialDef> materials = materials_of(mesh, def);
+  return CorotationalFem(std::move(mesh), materials);
+}
+
+double ms_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace
+
+const char* to_string(SoftFault fault) noexcept {
+  switch (fault) {
+    case SoftFault::none:
+      return "none";
+    case SoftFault::bad_step:
+      return "bad step (dt not finite and > 0)";
+    case SoftFault::solve_failed:
+      return "the implicit solve failed";
+    case SoftFault::non_finite:
+      return "non-finite state";
+    case SoftFault::too_fast:
+      return "a node faster than max_speed_m_s";
+    case SoftFault::energy:
+      return "energy above the limit";
+  }
+  return "unknown";
+}
+
+SoftBody::SoftBody(TetMesh mesh, const SoftBodyDef& def)
+    : def_(def), fem_(make_fem(std::move(mesh), def)) {
+  if (!def_.gravity_m_s2.allFinite())
+    throw InputError(def_.name, 0, 0, "gravity_m_s2", "not finite");
+  if (!(def_.max_speed_m_s > 0.0) || !std::isfinite(def_.max_speed_m_s))
+    throw InputError(def_.name, 0, 0, "max_speed_m_s", "must be finite and > 0");
+  if (!std::isfinite(def_.max_energy_j))
+    throw InputError(def_.name, 0, 0, "max_energy_j", "must be finite");
+  energy_limit_ = def_.max_energy_j > 0.0
+                      ? def_.max_energy_j
+                      : 0.5 * mass_kg() * def_.max_speed_m_s * def_.max_speed_m_s;
+  const Eigen::Index n = fem_.dofs();
+  x_ = fem_.rest();
+  v_ = Eigen::VectorXd::Zero(n);
+  f_ext_ = Eigen::VectorXd::Zero(n);
+  k_ = fem_.pattern();
+  a_ = fem_.pattern();
+  fixed_.assign(static_cast<std::size_t>(n), false);
+  solver_.analyze(fem_.pattern());
+  solver_.set_constrained(fem_.pattern(), fixed_);
+}
+
+void SoftBody::constraints_changed() {
+  solver_.set_constrained(fem_.pattern(), fixed_);
+  for (std::size_t i = 0; i < fixed_.size(); ++i)
+    if (fixed_[i]) v_[static_cast<Eigen::Index>(i)] = 0.0;
+}
+
+void SoftBody::fix_below_z(double z_m) {
+  for (std::size_t i = 0; i < mesh().node_count(); ++i)
+    if (x_[3 * static_cast<Eigen::Index>(i) + 2] <= z_m)
+      fixed_[3 * i] = fixed_[3 * i + 1] = fixed_[3 * i + 2] = true;
+  constraints_changed();
+}
+
+void SoftBody::fix_in_box(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
+  for (std::size_t i = 0; i < mesh().node_count(); ++i) {
+    const Eigen::Vector3d p = position(i);
+    if ((p.array() >= lo.array()).all() && (p.array() <= hi.array()).all())
+      fixed_[3 * i] = fixed_[3 * i + 1] = fixed_[3 * i + 2] = true;
+  }
+  constraints_changed();
+}
+
+void SoftBody::fix_nodes(const std::vector<std::uint32_t>& nodes) {
+  for (std::uint32_t node : nodes)
+    if (node >= mesh().node_count())
+      throw InputError(def_.name, 0, 0, "fixed",
+                       "node " + std::to_string(node) + " out of range (" +
+                           std::to_string(mesh().node_count()) + " nodes)");
+  for (std::uint32_t node : nodes)
+    fixed_[3 * node] = fixed_[3 * node + 1] = fixed_[3 * node + 2] = true;
+  constraints_changed();
+}
+
+std::size_t SoftBody::fixed_count() const noexcept {
+  std::size_t count = 0;
+  for (std::size_t i = 0; i < mesh().node_count(); ++i) count += fixed_[3 * i] ? 1 : 0;
+  return count;
+}
+
+void SoftBody::set_external_force(std::size_t node, const Eigen::Vector3d& f_n) noexcept {
+  if (node < mesh().node_count()) f_ext_.segment<3>(3 * static_cast<Eigen::Index>(node)) = f_n;
+}
+
+void SoftBody::clear_external_forces() noexcept { f_ext_.setZero(); }
+
+bool SoftBody::set_state(const Eigen::VectorXd& x, const Eigen::VectorXd& v) noexcept {
+  if (x.size() != fem_.dofs() || v.size() != fem_.dofs() || !x.allFinite() || !v.allFinite())
+    return false;
+  x_ = x;
+  v_ = v;
+  for (std::size_t i = 0; i < fixed_.size(); ++i)
+    if (fixed_[i]) v_[static_cast<Eigen::Index>(i)] = 0.0;
+  if (def_.corotational) fem_.update_rotations(x_);
+  return true;
+}
+
+double SoftBody::kinetic_energy() const noexcept {
+  return 0.5 * (fem_.lumped_mass().array() * v_.array().square()).sum();
+}
+
+void SoftBody::fault(SoftFault why, const Eigen::VectorXd& x0) noexcept {
+  x_ = x0;
+  v_.setZero();
+  frozen_ = true;
+  ++faults_;
+  last_fault_ = why;
+}
+
+void SoftBody::step(double dt_s) noexcept {
+  if (frozen_) return;
+  const auto t0 = std::chrono::steady_clock::now();
+  const Eigen::VectorXd x0 = x_;
+  if (!(dt_s > 0.0) || !std::isfinite(dt_s)) return fault(SoftFault::bad_step, x0);
+  if (!f_ext_.allFinite()) return fault(SoftFault::non_finite, x0);
+  const double h = dt_s;
+  const SoftMaterialDef& m = def_.material;
+  if (def_.corotational) fem_.update_rotations(x_);
+  fem_.assemble_stiffness(k_);
+  const Eigen::VectorXd& mass = fem_.lumped_mass();
+  force_ = f_ext_;
+  for (Eigen::Index i = 0; i < force_.size(); ++i) force_[i] += mass[i] * def_.gravity_m_s2[i % 3];
+  fem_.add_elastic_force(x_, force_);
+  // A = (1 + h alpha) M + (h^2 + h beta) K, on K's pattern (M is diagonal)
+  const double ck = h * h + h * m.rayleigh_beta_s, cm = 1.0 + h * m.rayleigh_alpha_per_s;
+  const double* kv = k_.valuePtr();
+  double* av = a_.valuePtr();
+  for (Eigen::Index i = 0; i < k_.nonZeros(); ++i) av[i] = ck * kv[i];
+  const auto& diagonal = fem_.diagonal();
+  for (std::size_t i = 0; i < diagonal.size(); ++i)
+    av[diagonal[i]] += cm * mass[static_cast<Eigen::Index>(i)];
+  rhs_ = mass.cwiseProduct(v_) + h * force_;
+  last_assembly_ms_ = ms_since(t0);
+  const auto t1 = std::chrono::steady_clock::now();
+  if (!rhs_.allFinite()) return fault(SoftFault::non_finite, x0);
+  if (!solver_.solve(a_, rhs_, nullptr, v_next_)) return fault(SoftFault::solve_failed, x0);
+  last_solve_ms_ = ms_since(t1);
+  x_ = x0 + h * v_next_;
+  v_ = v_next_;
+  ++steps_;
+  if (!x_.allFinite() || !v_.allFinite()) return fault(SoftFault::non_finite, x0);
+  double fastest = 0.0;
+  for (Eigen::Index i = 0; i < v_.size(); i += 3)
+    fastest = std::max(fastest, v_.segment<3>(i).squaredNorm());
+  if (std::sqrt(fastest) > def_.max_speed_m_s) return fault(SoftFault::too_fast, x0);
+  const double energy = kinetic_energy() + fem_.elastic_energy(x_);
+  if (!std::isfinite(energy)) return fault(SoftFault::non_finite, x0);
+  if (energy > energy_limit_) return fault(SoftFault::energy, x0);
+  last_step_ms_ = ms_since(t0);
+}
+
+}  // namespace hapto::engine
