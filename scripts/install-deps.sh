@@ -19,6 +19,9 @@ packages=(
   googletest libgtest-dev libgmock-dev libbenchmark-dev
   # assimp's own test models: the mesh-import robustness test loads every one
   assimp-testmodels
+  # the Python bindings (python/): pybind11 and numpy; pytest runs tests/python/, matplotlib
+  # draws the examples' plots
+  python3-pybind11 python3-numpy python3-pytest python3-matplotlib
   # formatting (used by the format check)
   clang-format
   # the fuzz targets (scripts/fuzz.sh): clang with libFuzzer and the sanitizer runtimes

@@ -1,0 +1,290 @@
+// engine_module.cpp: hapto.Engine: a scene on the dual-rate engine in virtual time, on a
+// simulated device (sim, sim:MODEL.yaml or ideal), without frames. run() and step() release
+// the GIL around chunks of ticks and look for Ctrl-C between them (KeyboardInterrupt within
+// a few milliseconds); the ticks run so far stay run, and the engine may go on.
+#include <pybind11/stl.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <memory>
+
+#include "bindings.hpp"
+#include "hapto/core/errors.hpp"
+#include "hapto/device/device_spec.hpp"
+#include "hapto/device/kinematic_device.hpp"
+#include "hapto/engine/runtime/engine.hpp"
+#include "hapto/engine/scene/scene_device.hpp"
+#include "scene.hpp"
+
+namespace hapto::python {
+
+namespace {
+
+constexpr long kChunkTicks = 16;  // ticks between two looks for Ctrl-C
+
+double wall_seconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+// every tick the engine hands out, column by column
+struct Trace {
+  std::vector<double> t, tool, tool_v, proxy, force, tau;
+  std::vector<char> contact;
+  void add(const engine::HapticState& s) {
+    t.push_back(s.t);
+    for (int k = 0; k < 3; ++k) {
+      tool.push_back(s.tool_W[k]);
+      tool_v.push_back(s.tool_v_W[k]);
+      proxy.push_back(s.proxy_W[k]);
+      force.push_back(s.force_W[k]);
+      tau.push_back(s.tau[k]);
+    }
+    contact.push_back(s.in_contact ? 1 : 0);
+  }
+};
+
+py::array_t<double> column(const std::vector<double>& v, bool three) {
+  const std::size_t n = three ? v.size() / 3 : v.size();
+  py::array_t<double> a = new_array(
+      n, three ? std::initializer_list<py::ssize_t>{3} : std::initializer_list<py::ssize_t>{},
+      false);
+  std::copy(v.begin(), v.end(), a.mutable_data());
+  return a;
+}
+
+py::array_t<double> vec(const Eigen::Vector3d& v) {
+  py::array_t<double> a(3);
+  for (int k = 0; k < 3; ++k) a.mutable_data()[k] = v[k];
+  return a;
+}
+
+class PyEngine {
+ public:
+  PyEngine(std::shared_ptr<Scene> scene, const std::string& device_name)
+      : scene_(std::move(scene)), device_name_(device_name) {
+    const engine::SceneModel& sm = scene_->model;
+    device::DeviceSpec spec;
+    try {
+      spec = device::parse_device_spec(device_name, "Engine", 0, 0, "device");
+    } catch (const InputError& e) {
+      throw py::value_error(e.what());
+    }
+    if (!spec.simulated()) {
+      throw py::value_error("Engine: device: '" + device_name +
+                            "' runs on the wall clock; hapto.Engine runs in virtual time only "
+                            "(sim, sim:MODEL.yaml or ideal)");
+    }
+    def_ = engine::engine_def_for(sm);
+    def_.frame_rate_hz = 0.0;  // no frames (Engine.frame is not there yet)
+    if (spec.kind == device::DeviceKind::ideal) {
+      device_ = engine::open_scene_ideal_device(sm, device::IdealDeviceDef{});
+    } else {
+      device_ = std::make_unique<device::KinematicDevice>(
+          engine::open_scene_sim_device(sm, device::device_model_of(spec), true),
+          engine::kinematic_def_of(def_.haptic));
+    }
+    engine_ = std::make_unique<engine::Engine>(sm, *device_, def_);
+    engine_->set_trace_sink([this](const engine::HapticState& s) { trace_.add(s); });
+  }
+
+  double rate() const { return def_.haptic.rate_hz; }
+  long long ticks() const { return ticks_.load(); }
+
+  // n ticks in chunks, the GIL released around each, Ctrl-C looked for between them
+  void run_ticks(long long n) {
+    const double T = 1.0 / rate();
+    const double t0 = wall_seconds();
+    struct AddWall {
+      PyEngine& e;
+      double t0;
+      ~AddWall() { e.wall_s_ += wall_seconds() - t0; }
+    } add_wall{*this, t0};
+    while (n > 0) {
+      const long chunk = static_cast<long>(std::min<long long>(n, kChunkTicks));
+      {
+        py::gil_scoped_release nogil;
+        engine_->run_for(static_cast<double>(chunk) * T);
+      }
+      n -= chunk;
+      ticks_ += chunk;
+      if (PyErr_CheckSignals() != 0) {
+        interrupted_ = true;
+        throw py::error_already_set();
+      }
+    }
+  }
+
+  py::dict state() const {
+    const engine::HapticState& s = engine_->haptic().state();
+    py::dict d;
+    d["t"] = s.t;
+    d["tick"] = s.tick;
+    d["tool"] = vec(s.tool_W);
+    d["tool_v"] = vec(s.tool_v_W);
+    d["proxy"] = vec(s.proxy_W);
+    d["force"] = vec(s.force_W);
+    d["tau"] = vec(s.tau);
+    d["gripper_angle"] = s.gripper_angle;
+    d["gripper_tau"] = s.gripper_tau;
+    d["in_contact"] = s.in_contact;
+    d["force_enabled"] = s.force_enabled;
+    d["grasped_body"] = s.grasped_body;
+    d["force_scale"] = s.force_scale;
+    d["passivity_energy_j"] = s.passivity_energy_j;
+    d["passivity_damping"] = s.passivity_damping;
+    return d;
+  }
+
+  py::dict trace() const {
+    py::dict d;
+    d["t"] = column(trace_.t, false);
+    d["tool"] = column(trace_.tool, true);
+    d["tool_v"] = column(trace_.tool_v, true);
+    d["proxy"] = column(trace_.proxy, true);
+    d["force"] = column(trace_.force, true);
+    d["tau"] = column(trace_.tau, true);
+    py::array_t<bool> c(static_cast<py::ssize_t>(trace_.contact.size()));
+    for (std::size_t i = 0; i < trace_.contact.size(); ++i) c.mutable_data()[i] = trace_.contact[i];
+    d["contact"] = c;
+    return d;
+  }
+
+  // the keys of `hapto run --json` (cli/run_command.cpp, cli/run_health.cpp), in its order
+  py::dict summary() const {
+    const engine::HapticLoop& loop = engine_->haptic();
+    const engine::LoopCounters& c = loop.counters();
+    const engine::SceneModel& sm = scene_->model;
+    // the run's health, as cli/run_health.cpp assesses it
+    std::vector<std::string> warnings = sm.warnings;
+    double haptic_rate = 0.0;
+    const double served_s = loop.served_device_time();
+    if (served_s > 0.0 && c.served_ticks > 1) {
+      haptic_rate = static_cast<double>(c.served_ticks - 1) / served_s;
+    }
+    const std::uint64_t faulted = c.device_faults + c.kinematic_faults + c.joint_limit_faults;
+    const double fraction =
+        c.ticks > 0 ? static_cast<double>(faulted) / static_cast<double>(c.ticks) : 0.0;
+    const bool failed = c.ticks > 0 && 2 * faulted > c.ticks;
+    char buf[256];
+    if (failed) {
+      std::snprintf(buf, sizeof buf,
+                    "the device faulted on %.1f %% of the ticks (%llu of %llu): no force was "
+                    "rendered on them",
+                    100.0 * fraction, static_cast<unsigned long long>(faulted),
+                    static_cast<unsigned long long>(c.ticks));
+      warnings.emplace_back(buf);
+    }
+    if (c.joint_limit_faults > 0) {
+      std::snprintf(buf, sizeof buf,
+                    "%llu ticks read joint angles beyond the model's limits or joint rates "
+                    "beyond any hand's: zero torque on them",
+                    static_cast<unsigned long long>(c.joint_limit_faults));
+      warnings.emplace_back(buf);
+    }
+    for (const engine::SceneObjectInfo& o : sm.objects) {
+      if (o.world_index >= 0 && loop.started_inside(o.world_index)) {
+        warnings.push_back("the hand started inside '" + o.name +
+                           "': it was not felt until the hand was out of it");
+      }
+    }
+    double max_force = 0.0, energy = 0.0;
+    const std::size_t n = trace_.t.size();
+    for (std::size_t k = 0; k < n; ++k) {
+      const Eigen::Map<const Eigen::Vector3d> f(&trace_.force[3 * k]);
+      max_force = std::max(max_force, f.norm());
+      if (k > 0) {
+        const Eigen::Map<const Eigen::Vector3d> v(&trace_.tool_v[3 * k]);
+        energy += f.dot(v) * (trace_.t[k] - trace_.t[k - 1]);
+      }
+    }
+    const auto u = [](std::uint64_t v) { return static_cast<long long>(v); };
+    py::dict d;
+    d["scene"] = scene_->path;
+    d["device"] = device_name_;
+    d["mode"] = "virtual-time";
+    d["duration_s"] = static_cast<double>(ticks_.load()) / rate();
+    d["wall_time_s"] = wall_s_;
+    d["haptic_rate_hz"] = haptic_rate;
+    d["ticks"] = u(c.ticks);
+    d["tick_us_p50"] = 1e6 * loop.compute_time().quantile(0.5);
+    d["tick_us_p99"] = 1e6 * loop.compute_time().quantile(0.99);
+    d["tick_us_p99_9"] = 1e6 * loop.compute_time().quantile(0.999);
+    d["tick_us_max"] = 1e6 * loop.compute_time().max();
+    d["period_us_p99"] = 1e6 * loop.period().quantile(0.99);
+    d["missed_deadlines"] = u(c.missed_deadlines);
+    d["device_faults"] = u(c.device_faults);
+    d["kinematic_faults"] = u(c.kinematic_faults);
+    d["joint_limit_faults"] = u(c.joint_limit_faults);
+    d["non_finite"] = u(c.non_finite);
+    d["runaway"] = u(c.runaway);
+    d["budget_overruns"] = u(c.budget_overruns);
+    d["watchdog_events"] = u(c.watchdog_events);
+    d["served_ticks"] = u(c.served_ticks);
+    d["device_failed"] = failed;
+    d["warnings"] = warnings;
+    d["max_force_n"] = max_force;
+    d["energy_into_hand_j"] = energy;
+    d["frames_rendered"] = 0;
+    d["physics_steps"] = u(engine_->counters().physics_steps);
+    d["physics_step_us_p50"] = 1e6 * engine_->physics_step_time().quantile(0.5);
+    d["physics_step_us_p99"] = 1e6 * engine_->physics_step_time().quantile(0.99);
+    d["dynamic_bodies"] =
+        static_cast<long long>(engine_->physics() ? engine_->physics()->bodies().size() : 0);
+    d["renderer"] = "";
+    d["stopped_by_signal"] = interrupted_;
+    d["out_dir"] = py::none();  // nothing is written
+    return d;
+  }
+
+ private:
+  std::shared_ptr<Scene> scene_;  // outlives the device and the engine
+  std::string device_name_;
+  engine::EngineDef def_;
+  std::unique_ptr<device::HapticDevice> device_;
+  std::unique_ptr<engine::Engine> engine_;
+  Trace trace_;
+  std::atomic<long long> ticks_{0};
+  double wall_s_ = 0.0;
+  bool interrupted_ = false;
+};
+
+}  // namespace
+
+void init_engine(py::module_& m) {
+  py::class_<PyEngine>(m, "Engine",
+                       "a scene on the dual-rate engine in virtual time (a simulated device)")
+      .def(py::init([](py::handle scene, py::object device) {
+             std::shared_ptr<Scene> s = py::isinstance<Scene>(scene)
+                                            ? py::cast<std::shared_ptr<Scene>>(scene)
+                                            : load_scene(text_arg(scene, "Engine", "scene"));
+             const std::string name =
+                 device.is_none() ? s->model.def.device : text_arg(device, "Engine", "device");
+             return std::make_unique<PyEngine>(std::move(s), name);
+           }),
+           py::arg("scene"), py::arg("device") = py::none(),
+           "scene: a hapto.scene.Scene or a scene file; device: sim, sim:MODEL.yaml or ideal "
+           "(None: the scene's own)")
+      .def(
+          "run",
+          [](PyEngine& e, py::handle seconds) {
+            const double s = number_arg(seconds, "Engine.run", "seconds", 0.0, 86400.0);
+            e.run_ticks(std::llround(s * e.rate()));
+          },
+          py::arg("seconds"), "run this many seconds of virtual time (rounded to whole ticks)")
+      .def(
+          "step",
+          [](PyEngine& e, py::handle ticks) {
+            e.run_ticks(integer_arg(ticks, "Engine.step", "ticks", 0, 1LL << 40));
+          },
+          py::arg("ticks") = 1, "run this many haptic ticks")
+      .def_property_readonly("ticks", &PyEngine::ticks,
+                             "ticks run so far (readable from another thread during run())")
+      .def_property_readonly("rate_hz", &PyEngine::rate, "the haptic rate [Hz]")
+      .def("state", &PyEngine::state, "the newest haptic state, a dict of numbers and arrays")
+      .def("trace", &PyEngine::trace,
+           "every tick since the start: t (N,), tool, tool_v, proxy, force, tau (N, 3), contact")
+      .def("summary", &PyEngine::summary, "the keys of `hapto run --json`");
+}
+
+}  // namespace hapto::python
