@@ -9,6 +9,7 @@
 // line and column. JSON that does not scan is left to assimp's parser to refuse.
 #include <algorithm>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <map>
 #include <optional>
@@ -16,6 +17,8 @@
 #include <vector>
 
 #include "hapto/core/errors.hpp"
+#include "hapto/core/input_files.hpp"
+#include "hapto/engine/scene/asset_files.hpp"
 #include "mesh_import_internal.hpp"
 
 namespace hapto::engine::detail {
@@ -196,32 +199,46 @@ std::optional<NodeGraph> scan_node_graph(const std::string& json) {
   return g;
 }
 
-// the JSON of a .gltf, or the JSON chunk of a binary glTF ("" when it has none)
-std::string gltf_json(const std::string& data, std::size_t& offset) {
+// the JSON of a .gltf, or the JSON chunk of a binary glTF ("" when it has none). Of a
+// binary glTF only the 20-byte header and the JSON chunk are read, never the binary chunk
+// after it (a 1M-triangle GLB is 18 MB of buffer and a few hundred bytes of JSON)
+std::string gltf_json(const std::string& path, std::size_t& offset) {
   offset = 0;
-  if (data.compare(0, 4, "glTF") != 0) return data;
+  const InputFile f = open_input_file(path, kMaxMeshFileBytes, "mesh file");
+  std::string head(20, '\0');
+  head.resize(std::fread(head.data(), 1, head.size(), f.get()));
+  if (head.compare(0, 4, "glTF") != 0) return read_whole_file(path);
   const auto u32 = [&](std::size_t k) {
     std::uint32_t v = 0;
-    for (int b = 3; b >= 0; --b) v = v << 8 | static_cast<unsigned char>(data[k + b]);
+    for (int b = 3; b >= 0; --b) v = v << 8 | static_cast<unsigned char>(head[k + b]);
     return v;
   };
-  if (data.size() < 20) return {};
+  if (head.size() < 20) return {};
   const std::uint32_t version = u32(4);
   // glTF 2: chunk length, type, data; glTF 1: content length, format 0, content
   offset = 20;
-  const std::uint64_t length = u32(12);
+  const std::uint64_t length = std::min<std::uint64_t>(u32(12), kMaxMeshFileBytes);
   if (version == 2 && u32(16) != 0x4E4F534Au) return {};  // "JSON"
   if (version != 1 && version != 2) return {};
-  return data.substr(offset,
-                     static_cast<std::size_t>(std::min<std::uint64_t>(length, data.size())));
+  // at most what the file holds, and never beyond the size limit
+  std::string json;
+  char buf[1 << 16];
+  while (json.size() < length) {
+    const std::size_t want =
+        static_cast<std::size_t>(std::min<std::uint64_t>(sizeof buf, length - json.size()));
+    const std::size_t n = std::fread(buf, 1, want, f.get());
+    if (n == 0) break;
+    json.append(buf, n);
+  }
+  if (std::ferror(f.get()) != 0) throw InputError(path, 0, 0, "", "cannot read the mesh file");
+  return json;
 }
 
 }  // namespace
 
 void check_gltf_node_graph(const std::string& path) {
-  const std::string data = read_whole_file(path);
   std::size_t offset = 0;
-  const std::string json = gltf_json(data, offset);
+  const std::string json = gltf_json(path, offset);
   const std::optional<NodeGraph> g = scan_node_graph(json);
   if (!g) return;  // assimp's parser refuses it
   const auto fail = [&](const NodeRef& at, const std::string& field, const std::string& what) {
