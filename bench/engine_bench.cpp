@@ -2,15 +2,23 @@
 // size and on the real meshes of ../shared/meshes, pressing 2 mm in and sliding at
 // 0.1 m/s, K = 1000 N/m; and the BVH build.
 #include <benchmark/benchmark.h>
+#include <pthread.h>
+#include <sched.h>
+#include <sys/mman.h>
 
 #include <fcl/fcl.h>
 #include <random>
 
 #include <atomic>
+#include <cerrno>
 #include <chrono>
+#include <cstring>
 #include <filesystem>
+#include <memory>
+#include <string>
 #include <thread>
 
+#include "hapto/core/clock.hpp"
 #include "hapto/device/model/model_io.hpp"
 #include "hapto/device/sim/sim_device.hpp"
 #include "hapto/engine/geometry/mesh_bvh.hpp"
@@ -204,6 +212,66 @@ void BM_LoopJitter(benchmark::State& state) {
   state.SetLabel(std::string("fifo: ") + loop->realtime().sched_fifo);
 }
 BENCHMARK(BM_LoopJitter)->Arg(0)->Arg(1)->Iterations(1)->Unit(benchmark::kSecond);
+
+// the machine's own tail under BM_LoopJitter: a bare 1 kHz loop of absolute-deadline
+// sleeps (clock_nanosleep TIMER_ABSTIME on CLOCK_MONOTONIC) that does nothing, on a thread
+// set up as HapticLoop's (memory locked, SCHED_FIFO at HapticLoopDef's priority, no
+// pinning), 10 s with the other core idle (0) or loaded (1); its period is recorded as
+// the loop's is (wake-up to wake-up), so the two tails compare in one run
+void BM_SleepJitterBaseline(benchmark::State& state) {
+  const HapticLoopDef loop_def;
+  const double period_s = 1.0 / loop_def.rate_hz;
+  std::atomic<bool> stop{false};
+  std::thread load;
+  if (state.range(0) != 0) {
+    load = std::thread([&stop] {
+      volatile double x = 1.0;
+      while (!stop.load(std::memory_order_relaxed)) x = x * 1.0000001 + 1e-9;
+    });
+  }
+  auto period = std::make_unique<DurationHistogram>();
+  std::uint64_t ticks = 0, missed = 0;
+  std::string fifo = "not requested", memory_lock = "not requested";
+  for (auto _ : state) {
+    std::thread bare([&] {
+      if (loop_def.lock_memory) {
+        memory_lock = mlockall(MCL_CURRENT | MCL_FUTURE) == 0 ? "ok" : std::strerror(errno);
+      }
+      if (loop_def.sched_fifo) {
+        sched_param sp{};
+        sp.sched_priority = loop_def.fifo_priority;
+        const int rc = pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp);
+        fifo = rc == 0 ? "ok" : std::strerror(rc);
+      }
+      const double start = hapto::monotonic_seconds();
+      double deadline = start + period_s, last = -1.0;
+      while (hapto::monotonic_seconds() - start < 10.0) {
+        const double now = hapto::monotonic_seconds();
+        if (last >= 0.0) period->record(now - last);
+        last = now;
+        ++ticks;
+        if (now > deadline) {
+          ++missed;
+          if (now > deadline + 10.0 * period_s) deadline = now;  // as HapticLoop::run
+        } else {
+          hapto::sleep_until_seconds(deadline);
+        }
+        deadline += period_s;
+      }
+    });
+    bare.join();
+  }
+  stop.store(true);
+  if (load.joinable()) load.join();
+  state.counters["period_p50_us"] = 1e6 * period->quantile(0.5);
+  state.counters["period_p99_us"] = 1e6 * period->quantile(0.99);
+  state.counters["period_p999_us"] = 1e6 * period->quantile(0.999);
+  state.counters["period_max_us"] = 1e6 * period->max();
+  state.counters["missed"] = static_cast<double>(missed);
+  state.counters["ticks"] = static_cast<double>(ticks);
+  state.SetLabel("fifo: " + fifo + ", mlock: " + memory_lock);
+}
+BENCHMARK(BM_SleepJitterBaseline)->Arg(0)->Arg(1)->Iterations(1)->Unit(benchmark::kSecond);
 
 }  // namespace
 

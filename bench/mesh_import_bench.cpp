@@ -7,6 +7,7 @@
 // (this program run as `bench_mesh_import --peak FILE READER`): VmHWM after the load minus
 // VmRSS before it, so one size's allocations do not hide the next one's.
 #include <benchmark/benchmark.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -103,6 +104,15 @@ double peak_mb(const std::string& path, bool assimp) {
   return cache[key] = mb;
 }
 
+// minor page faults of the calling thread so far (fresh pages the kernel maps: on this
+// virtual machine each costs microseconds, so a load into a heap that has to grow is far
+// slower than one into memory the process already holds)
+long minor_faults() {
+  rusage u{};
+  getrusage(RUSAGE_THREAD, &u);
+  return u.ru_minflt;
+}
+
 MeshImportDef import_def(bool assimp) {
   MeshImportDef def;
   def.reader = assimp ? MeshReader::assimp : MeshReader::automatic;
@@ -116,11 +126,14 @@ void BM_LoadToReady(benchmark::State& state) {
   const bool assimp = state.range(2) != 0;
   const std::string path = input(format, kilo);
   double import_s = 0.0, bvh_s = 0.0;
+  long import_faults = 0;
   std::size_t triangles = 0;
   for (auto _ : state) {
+    const long f0 = minor_faults();
     const auto t0 = std::chrono::steady_clock::now();
     const TriangleMesh m = import_mesh(path, import_def(assimp));
     const auto t1 = std::chrono::steady_clock::now();
+    import_faults += minor_faults() - f0;
     const MeshBvh bvh(m);
     const auto t2 = std::chrono::steady_clock::now();
     benchmark::DoNotOptimize(bvh.mesh().triangles.data());
@@ -131,6 +144,7 @@ void BM_LoadToReady(benchmark::State& state) {
   const auto n = static_cast<double>(state.iterations());
   state.counters["import_s"] = import_s / n;
   state.counters["bvh_s"] = bvh_s / n;
+  state.counters["import_faults"] = static_cast<double>(import_faults) / n;
   state.counters["triangles"] = static_cast<double>(triangles);
   state.counters["file_MB"] = static_cast<double>(fs::file_size(path)) / 1e6;
   state.counters["peak_MB"] = peak_mb(path, assimp);
