@@ -10,6 +10,7 @@
 #include "hapto/device/model/gravity.hpp"
 #include "hapto/device/model/kinematics.hpp"
 #include "hapto/device/model/model_io.hpp"
+#include "hapto/lab/report.hpp"
 
 namespace hapto::python {
 
@@ -146,6 +147,45 @@ py::array_t<double> vec(const Eigen::Vector3d& v) {
   return a;
 }
 
+// the dict of `hapto device report --json` (cli/device_commands.cpp), key for key
+py::dict report(const Model& d) {
+  lab::DeviceReport r;
+  {
+    py::gil_scoped_release nogil;
+    r = lab::make_device_report(d.model);
+  }
+  const device::DeviceModel& m = d.model;
+  py::dict j, g, w, cap;
+  j["model"] = m.name;
+  j["model_source"] = m.source;
+  g["a_m"] = m.geometry.a;
+  g["b_m"] = m.geometry.b;
+  g["capstan_radius_m"] = m.geometry.R;
+  g["rod_length_m"] = m.geometry.l;
+  j["geometry"] = g;
+  w["centre_m"] = vec(m.workspace.centre);
+  w["half_extent_m"] = vec(m.workspace.half_extent);
+  w["reachable"] = r.workspace_reach.ok;
+  w["min_joint_margin_rad"] = r.workspace_reach.min_joint_margin_rad;
+  w["max_condition_number"] = r.workspace_reach.max_condition;
+  w["paper_points_reachable"] = r.paper_points_reach.ok;
+  j["workspace"] = w;
+  j["fk_roundtrip_max_error_m"] = r.fk_roundtrip_max_error_m;
+  j["jacobian_fd_max_rel_error"] = r.jacobian_fd_max_rel_error;
+  j["jacobian_condition_max"] = r.jacobian_condition_max;
+  j["gravity_max_torque_error_nm"] = r.gravity_max_torque_error_nm;
+  j["gravity_max_torque_error_pct"] = r.gravity_max_torque_error_pct;
+  j["actuation_torque_max_nm"] = r.actuation_torque_max_nm;
+  j["identified_max_torque_error_nm"] = r.identified_max_torque_error_nm;
+  j["identification_poses"] = r.identification.poses;
+  for (std::size_t k = 0; k < 6; ++k) cap[device::AxisForces::names[k]] = r.capability_centre.n[k];
+  j["capability_centre_n"] = cap;
+  j["gravity_load_fig10_n"] = r.gravity_load_fig10_n;
+  j["joint_torque_nominal_nm"] = m.joint_torque_nominal;
+  j["joint1_opposite_to_joints23"] = r.joint1_opposite_to_joints23;
+  return j;
+}
+
 }  // namespace
 
 void init_device(py::module_& m) {
@@ -204,6 +244,9 @@ void init_device(py::module_& m) {
       .def("capability", &capability, py::arg("p"),
            "the largest continuous force [N] along hapto.device.AXES at positions p, shape (6,) "
            "or (N, 6); NaN where p is out of reach")
+      .def("report", &report,
+           "the device report: the dict of `hapto device report --json` (workspace, "
+           "kinematic checks, gravity-model errors, capability)")
       .def("__repr__", [](const Model& d) {
         return "<hapto.device.DeviceModel '" + d.model.name + "' from " + d.model.source + ">";
       });

@@ -184,3 +184,23 @@ def test_returned_arrays_own_their_memory():
         assert o.flags.owndata and o.base is None
         assert np.array_equal(o, e, equal_nan=True)
     assert len(junk) == 100
+
+
+def test_report_is_the_clis(model, report):
+    r = model.report()
+    assert list(r) == list(report)
+    for k, v in report.items():
+        if isinstance(v, dict):
+            assert list(r[k]) == list(v), k
+            for kk, vv in v.items():
+                if isinstance(vv, list):
+                    assert np.allclose(r[k][kk], vv, rtol=1e-9, atol=0), (k, kk)
+                elif isinstance(vv, float):
+                    assert close(r[k][kk], vv), (k, kk)
+                else:
+                    assert r[k][kk] == vv, (k, kk)
+        elif isinstance(v, float):
+            assert close(r[k], v), k
+        else:
+            assert r[k] == v, k
+    assert r["geometry"] == model.geometry
