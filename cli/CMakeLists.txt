@@ -25,7 +25,6 @@ add_library(hapto_cli STATIC
   passivity/sweep.cpp
   replay_command.cpp
   run_command.cpp
-  run_health.cpp
   run_trace.cpp
   scene_commands.cpp
   touch_command.cpp

@@ -17,13 +17,13 @@
 #include "cli/args.hpp"
 #include "cli/json.hpp"
 #include "cli/report_files.hpp"
-#include "cli/run_health.hpp"
 #include "cli/run_trace.hpp"
 #include "hapto/core/clock.hpp"
 #include "hapto/device/device_spec.hpp"
 #include "hapto/device/kinematic_device.hpp"
 #include "hapto/device/sim/ideal_device.hpp"
 #include "hapto/engine/runtime/engine.hpp"
+#include "hapto/engine/runtime/run_health.hpp"
 #include "hapto/engine/scene/scene_device.hpp"
 #include "hapto/view/scene_frames.hpp"
 #include "hapto/view/scene_render.hpp"
@@ -251,7 +251,7 @@ int run_run_command(const std::vector<std::string>& argv) {
   }
   const engine::HapticLoop& loop = engine.haptic();
   const engine::LoopCounters& c = loop.counters();
-  const RunHealth health = assess_run(loop, scene);
+  const engine::RunHealth health = engine::assess_run(loop, scene);
   const double haptic_rate = health.haptic_rate_hz;
   Json j;
   j.begin_object();
@@ -267,7 +267,8 @@ int run_run_command(const std::vector<std::string>& argv) {
   j.value("tick_us_p99_9", 1e6 * loop.compute_time().quantile(0.999));
   j.value("tick_us_max", 1e6 * loop.compute_time().max());
   j.value("period_us_p99", 1e6 * loop.period().quantile(0.99));
-  add_fault_counters(j, c);
+  for (const engine::FaultCounter& f : engine::fault_counters(c))
+    j.value(f.key, static_cast<long long>(f.value));
   j.value("device_failed", health.device_failed);
   j.begin_array("warnings");
   for (const std::string& w : health.warnings) j.value(nullptr, w);

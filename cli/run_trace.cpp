@@ -14,20 +14,7 @@ namespace plot = hapto::lab::plot;
 
 void RunTrace::add(const engine::HapticState& s) {
   rows_.push_back({s.t, s.tool_W, s.proxy_W, s.force_W, s.tool_v_W, s.tau, s.in_contact});
-}
-
-double RunTrace::max_force_n() const {
-  double m = 0.0;
-  for (const TraceRow& r : rows_) m = std::max(m, r.force.norm());
-  return m;
-}
-
-double RunTrace::energy_into_hand_j() const {
-  double e = 0.0;
-  for (std::size_t k = 1; k < rows_.size(); ++k) {
-    e += rows_[k].force.dot(rows_[k].tool_v) * (rows_[k].t - rows_[k - 1].t);
-  }
-  return e;
+  figures_.add(s);
 }
 
 void RunTrace::write_files(const std::string& dir) const {

@@ -7,7 +7,7 @@
 #include "cli/args.hpp"
 #include "cli/json.hpp"
 #include "hapto/core/yaml_reader.hpp"
-#include "hapto/engine/scene/scene_model.hpp"
+#include "hapto/engine/scene/scene_check.hpp"
 #include "hapto/view/scene_render.hpp"
 
 namespace hapto::cli {
@@ -25,17 +25,11 @@ int scene_check(const std::vector<std::string>& argv) {
   if (args.positional().empty())
     throw UsageError("scene check: which scene? (hapto scene check SCENE)");
   const std::string path = args.positional()[0];
-  std::vector<std::string> errors;
-  engine::SceneModel model;
-  try {
-    model = engine::load_scene(path);
-    view::check_display(model);  // what the first frame would refuse
-  } catch (const InputError& e) {
-    errors.push_back(e.what());
-  } catch (const std::exception& e) {
-    errors.push_back(path + ": " + e.what());
-  }
-  const bool valid = errors.empty();
+  // what the first frame would refuse is checked too
+  const engine::SceneCheck check = engine::check_scene(path, view::check_display);
+  const std::vector<std::string>& errors = check.errors;
+  const engine::SceneModel& model = check.model;
+  const bool valid = check.valid();
   if (args.has("--json")) {
     Json j;
     j.begin_object().value("scene", path).value("valid", valid);
@@ -50,11 +44,8 @@ int scene_check(const std::vector<std::string>& argv) {
           .value("triangles", static_cast<long long>(o.triangles));
       j.value("bvh_build_ms", o.bvh_build_ms);
       j.begin_object("cleaning");
-      j.value("degenerate_dropped", static_cast<long long>(o.clean.degenerate_dropped));
-      j.value("duplicate_dropped", static_cast<long long>(o.clean.duplicate_dropped));
-      j.value("vertices_welded", static_cast<long long>(o.clean.vertices_welded));
-      j.value("open_edges", static_cast<long long>(o.clean.open_edges));
-      j.value("non_manifold_edges", static_cast<long long>(o.clean.non_manifold_edges));
+      for (const engine::CleaningFigure& f : engine::cleaning_figures(o.clean))
+        j.value(f.key, static_cast<long long>(f.value));
       j.end_object().end_object();
     }
     j.end_array().end_object();

@@ -42,11 +42,13 @@ hapto_library(engine
   src/scene/mesh_import_write.cpp
   src/scene/scene_device.cpp
   src/scene/scene_io.cpp
+  src/scene/scene_check.cpp
   src/scene/scene_model.cpp
   src/scene/scene_textures.cpp
   src/scene/texture_check.cpp
   src/runtime/engine.cpp
   src/runtime/physics_world.cpp
-  src/runtime/replay.cpp)
+  src/runtime/replay.cpp
+  src/runtime/run_health.cpp)
 target_link_libraries(hapto_engine PUBLIC hapto::device hapto::core Eigen3::Eigen Threads::Threads
                                    PRIVATE embree assimp::assimp PkgConfig::BULLET fcl)

@@ -12,6 +12,7 @@ hapto_library(lab
   src/passivity_ideal.cpp
   src/passivity_model.cpp
   src/passivity_motion.cpp
+  src/passivity_one_dof.cpp
   src/passivity_search.cpp
   src/passivity_sim.cpp
   src/passivity_sweep.cpp

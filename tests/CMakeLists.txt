@@ -35,7 +35,8 @@ hapto_test(lab_tests hapto::lab
   lab/touch_test.cpp
   lab/plot_test.cpp)
 # the virtual-wall passivity bench (its own program: its sweeps run long)
-hapto_test(passivity_tests hapto::lab lab/passivity_test.cpp lab/passivity_ideal_test.cpp)
+hapto_test(passivity_tests hapto::lab lab/passivity_test.cpp lab/passivity_ideal_test.cpp
+           lab/passivity_one_dof_test.cpp)
 
 hapto_test(cli_tests hapto_cli
   cli/capture_physics_test.cpp

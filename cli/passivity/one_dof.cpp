@@ -9,81 +9,42 @@
 
 #include "cli/passivity/passivity_modes.hpp"
 #include "cli/report_files.hpp"
-#include "hapto/lab/passivity_exact.hpp"
-#include "hapto/lab/passivity_search.hpp"
+#include "hapto/lab/passivity_one_dof.hpp"
 
 namespace hapto::cli::passivity {
 
 namespace {
 
-constexpr double kImpactSpeed = 0.02;  // PC demo: the plant hits the wall at this speed [m/s]
-
-// ---- the PC demo: a one-sided wall at three times the Colgate bound, hit at 2 cm/s
-
-struct PcDemo {
-  double k = 0.0;
-  pv::ContactRun off, on;
-};
-
-double late_amplitude(const pv::ContactRun& r, double from) {
-  double a = 0.0;
-  for (std::size_t i = 0; i < r.t.size(); ++i)
-    if (r.t[i] >= from * r.duration_s) a = std::max(a, std::abs(r.x[i] - r.equilibrium_m));
-  return a;
-}
-
-PcDemo pc_demo(const Setup& s, const pv::TheoryBounds& tb) {
-  PcDemo d;
-  d.k = 3.0 * (tb.colgate_n_per_m > 0.0 ? tb.colgate_n_per_m : tb.two_b_over_t_n_per_m);
-  pv::RenderDef r = s.render;
-  r.mode = pv::ContactMode::wall;
-  r.stiffness_n_per_m = d.k;
-  pv::ContactRunDef run = s.run;
-  run.perturbation_rel = -1.0;  // at the surface
-  run.initial_velocity_m_per_s = -kImpactSpeed;
-  run.record = true;
-  r.pc.enabled = false;
-  d.off = pv::run_contact(s.plant, r, run);
-  r.pc.enabled = true;
-  d.on = pv::run_contact(s.plant, r, run);
-  return d;
-}
-
 void pc_json(Json& j, const char* key, const pv::ContactRun& r, bool with_observer) {
   j.begin_object(key);
   j.value("regime", pv::to_string(r.regime)).value("growth_per_s", r.growth_per_s);
   j.value("contact_lost", r.contact_lost);
-  j.value("amplitude_first_second_m", [&] {
-    double a = 0.0;
-    for (std::size_t i = 0; i < r.t.size() && r.t[i] < 1.0; ++i)
-      a = std::max(a, std::abs(r.x[i] - r.equilibrium_m));
-    return a;
-  }());
-  j.value("amplitude_last_tenth_m", late_amplitude(r, 0.9));
+  j.value("amplitude_first_second_m", pv::amplitude_first_second_m(r));
+  j.value("amplitude_last_tenth_m", pv::amplitude_last_tenth_m(r));
   j.value("true_energy_min_j", r.true_energy_min_j);
   if (with_observer) j.value("observed_energy_min_j", r.observed_energy_min_j);
   j.end_object();
 }
 
-void pc_files(const std::filesystem::path& d, const PcDemo& pc) {
+void pc_files(const std::filesystem::path& d, const pv::OneDofResult& res) {
   const auto dev = [](const pv::ContactRun& r) {
     std::vector<double> y(r.x.size());
     for (std::size_t i = 0; i < y.size(); ++i) y[i] = 1e3 * (r.x[i] - r.equilibrium_m);
     return y;
   };
   plot::PlotDef p;
-  p.title = "one-sided wall at 3x the Colgate bound, K = " + fmt("%.0f", pc.k) + " N/m";
+  p.title = "one-sided wall at 3x the Colgate bound, K = " + fmt("%.0f", res.pc_k_n_per_m) + " N/m";
   p.x_label = "t [s]";
   p.y_label = "x - x_eq [mm]";
-  p.series.push_back(thin("without PC", pc.off.t, dev(pc.off), kRed));
-  p.series.push_back(thin("with PC", pc.on.t, dev(pc.on), kBlue));
+  p.series.push_back(thin("without PC", res.pc_off.t, dev(res.pc_off), kRed));
+  p.series.push_back(thin("with PC", res.pc_on.t, dev(res.pc_on), kBlue));
   plot::write_line_plot_png((d / "pc_demo.png").string(), p);
   plot::PlotDef e;
   e.title = "energy into the wall with PC (exact ZOH work, and the observer's)";
   e.x_label = "t [s]";
   e.y_label = "E [J]";
-  e.series.push_back(thin("true", pc.on.t, pc.on.energy, kBlack));
-  e.series.push_back(thin("observed", pc.on.t, pc.on.observed, kBlue, true));
+  e.series.push_back(thin("true", res.pc_on.t, res.pc_on.energy, kBlack));
+  e.series.push_back(thin("observed", res.pc_on.t, res.pc_on.observed, kBlue, true));
   plot::write_line_plot_png((d / "pc_energy.png").string(), e);
 }
 
@@ -92,24 +53,17 @@ void pc_files(const std::filesystem::path& d, const PcDemo& pc) {
 // ---- one configuration of the 1-DOF bench
 
 int run_one_dof(const Args& a, const Setup& s) {
-  const pv::TheoryBounds tb = pv::theory_bounds(s.plant, s.render);
-  const double exact = pv::exact_k_crit(s.plant, s.render);
-  const double exact_passive = pv::exact_k_passive(s.plant, s.render);
-  pv::SearchDef search;
-  // with the controller on, walls may be stable and passive far beyond the bounds
-  search.k_max_n_per_m = 100.0 * std::max({tb.two_b_over_t_n_per_m, exact, 1.0});
-  const pv::Boundary stable = pv::find_k_stable(s.plant, s.render, s.run, search);
-  const pv::Boundary passive = pv::find_k_passive(s.plant, s.render, search);
-  // the growth either side of the measured boundary
+  // the growth either side of the boundary is recorded for --out's plot
   pv::ContactRunDef rec = s.run;
   rec.record = a.has("--out");
-  pv::RenderDef r = s.render;
-  r.stiffness_n_per_m = 0.9 * stable.k_n_per_m;
-  const pv::ContactRun below = pv::run_contact(s.plant, r, rec);
-  r.stiffness_n_per_m = 1.1 * stable.k_n_per_m;
-  const pv::ContactRun above = pv::run_contact(s.plant, r, rec);
-  PcDemo pc;
-  if (s.render.pc.enabled) pc = pc_demo(s, tb);
+  const pv::OneDofResult res = pv::run_one_dof(s.plant, s.render, rec);
+  const pv::TheoryBounds& tb = res.bounds;
+  const double exact = res.exact_k_crit_n_per_m;
+  const double exact_passive = res.exact_k_passive_n_per_m;
+  const pv::Boundary& stable = res.stable;
+  const pv::Boundary& passive = res.passive;
+  const pv::ContactRun& below = res.below;
+  const pv::ContactRun& above = res.above;
 
   Json j;
   j.begin_object();
@@ -124,7 +78,7 @@ int run_one_dof(const Args& a, const Setup& s) {
   j.value("two_b_over_t_n_per_m", tb.two_b_over_t_n_per_m);
   j.value("exact_linear_k_crit_n_per_m", exact);
   j.value("exact_linear_k_passive_n_per_m", exact_passive);
-  j.value("k_stable_vs_exact", exact > 0.0 ? stable.k_n_per_m / exact - 1.0 : 0.0);
+  j.value("k_stable_vs_exact", res.k_stable_vs_exact);
   j.value("growth_at_0_9_k_stable_per_s", below.growth_per_s);
   j.value("growth_at_1_1_k_stable_per_s", above.growth_per_s);
   j.value("regime_at_0_9_k_stable", pv::to_string(below.regime));
@@ -136,11 +90,11 @@ int run_one_dof(const Args& a, const Setup& s) {
   j.value("duration_s", s.run.duration_s).value("perturbation_m", s.run.perturbation_m);
   j.value("perturbation_rel", s.run.perturbation_rel).value("push_n", s.run.push_n);
   j.end_object();
-  if (s.render.pc.enabled) {
+  if (res.pc_demo) {
     j.begin_object("pc_demo");
-    j.value("k_n_per_m", pc.k).value("impact_speed_m_per_s", kImpactSpeed);
-    pc_json(j, "without_pc", pc.off, false);
-    pc_json(j, "with_pc", pc.on, true);
+    j.value("k_n_per_m", res.pc_k_n_per_m).value("impact_speed_m_per_s", pv::kPcDemoImpactSpeed);
+    pc_json(j, "without_pc", res.pc_off, false);
+    pc_json(j, "with_pc", res.pc_on, true);
     j.end_object();
   }
   j.end_object();
@@ -156,7 +110,7 @@ int run_one_dof(const Args& a, const Setup& s) {
     p.series.push_back(thin("0.9 K_stable", below.t, below.v, kBlue));
     p.series.push_back(thin("1.1 K_stable", above.t, above.v, kRed));
     plot::write_line_plot_png((d / "contact_runs.png").string(), p);
-    if (s.render.pc.enabled) pc_files(d, pc);
+    if (res.pc_demo) pc_files(d, res);
   }
   if (a.has("--json")) {
     std::cout << j.str() << "\n";
@@ -164,7 +118,7 @@ int run_one_dof(const Args& a, const Setup& s) {
   }
   std::printf("largest stable K   %10.2f N/m%s (exact linear boundary %.2f N/m, %+.3f %%)\n",
               stable.k_n_per_m, stable.capped ? " (capped)" : "", exact,
-              exact > 0.0 ? 100.0 * (stable.k_n_per_m / exact - 1.0) : 0.0);
+              100.0 * res.k_stable_vs_exact);
   std::printf("largest passive K  %10.2f N/m%s (Colgate-Schenkel condition %.2f N/m)\n",
               passive.k_n_per_m, passive.capped ? " (capped)" : "", exact_passive);
   std::printf("Colgate bound 2(b-|B|)/T %.2f, Gil (b+B)/(T/2+dT) %.2f N/m", tb.colgate_n_per_m,
@@ -174,12 +128,13 @@ int run_one_dof(const Args& a, const Setup& s) {
   std::printf("\ngrowth at 0.9 / 1.1 x the boundary: %.4f / %.4f 1/s (%s / %s)\n",
               below.growth_per_s, above.growth_per_s, pv::to_string(below.regime),
               pv::to_string(above.regime));
-  if (s.render.pc.enabled) {
+  if (res.pc_demo) {
     std::printf(
         "PC demo, wall at %.0f N/m hit at %.2f m/s: without PC %s (energy min %.3g J), with "
         "PC %s (observed min %.3g J, true min %.3g J)\n",
-        pc.k, kImpactSpeed, pv::to_string(pc.off.regime), pc.off.true_energy_min_j,
-        pv::to_string(pc.on.regime), pc.on.observed_energy_min_j, pc.on.true_energy_min_j);
+        res.pc_k_n_per_m, pv::kPcDemoImpactSpeed, pv::to_string(res.pc_off.regime),
+        res.pc_off.true_energy_min_j, pv::to_string(res.pc_on.regime),
+        res.pc_on.observed_energy_min_j, res.pc_on.true_energy_min_j);
   }
   return 0;
 }

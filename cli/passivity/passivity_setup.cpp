@@ -5,8 +5,10 @@
 #include <algorithm>
 #include <cstdio>
 #include <iostream>
+#include <stdexcept>
 
 #include "cli/report_files.hpp"
+#include "hapto/lab/passivity_one_dof.hpp"
 
 namespace hapto::cli::passivity {
 
@@ -57,19 +59,11 @@ const char* const kSummary =
     "`hapto passivity sweep` writes the K-B and K-delay stability maps.";
 
 pv::EstimatorDef parse_estimator(const std::string& s) {
-  const UsageError bad("--estimator: expected backward, lowpass:HZ or window:N, got '" + s + "'");
-  pv::EstimatorDef e;
-  if (s == "backward") return e;
-  if (s.rfind("lowpass:", 0) == 0) {
-    e.kind = pv::EstimatorKind::low_pass;
-    e.cutoff_hz = parse_number("--estimator lowpass:HZ", s.substr(8), 1e-3, 1e6);
-  } else if (s.rfind("window:", 0) == 0) {
-    e.kind = pv::EstimatorKind::window_difference;
-    e.window = static_cast<int>(parse_integer("--estimator window:N", s.substr(7), 1, 100000));
-  } else {
-    throw bad;
+  try {
+    return pv::parse_estimator(s, "--estimator");
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
   }
-  return e;
 }
 
 Setup parse_setup(const Args& a, bool need_plant) {

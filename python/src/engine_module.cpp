@@ -14,6 +14,7 @@
 #include "hapto/device/device_spec.hpp"
 #include "hapto/device/kinematic_device.hpp"
 #include "hapto/engine/runtime/engine.hpp"
+#include "hapto/engine/runtime/run_health.hpp"
 #include "hapto/engine/scene/scene_device.hpp"
 #include "scene.hpp"
 
@@ -31,7 +32,9 @@ double wall_seconds() {
 struct Trace {
   std::vector<double> t, tool, tool_v, proxy, force, tau;
   std::vector<char> contact;
+  engine::TraceFigures figures;  // max force and energy, as `hapto run` figures them
   void add(const engine::HapticState& s) {
+    figures.add(s);
     t.push_back(s.t);
     for (int k = 0; k < 3; ++k) {
       tool.push_back(s.tool_W[k]);
@@ -150,54 +153,13 @@ class PyEngine {
     return d;
   }
 
-  // the keys of `hapto run --json` (cli/run_command.cpp, cli/run_health.cpp), in its order
+  // the keys of `hapto run --json` (cli/run_command.cpp), in its order, over the same
+  // figures (engine::assess_run, engine::fault_counters, engine::TraceFigures)
   py::dict summary() const {
     const engine::HapticLoop& loop = engine_->haptic();
     const engine::LoopCounters& c = loop.counters();
     const engine::SceneModel& sm = scene_->model;
-    // the run's health, as cli/run_health.cpp assesses it
-    std::vector<std::string> warnings = sm.warnings;
-    double haptic_rate = 0.0;
-    const double served_s = loop.served_device_time();
-    if (served_s > 0.0 && c.served_ticks > 1) {
-      haptic_rate = static_cast<double>(c.served_ticks - 1) / served_s;
-    }
-    const std::uint64_t faulted = c.device_faults + c.kinematic_faults + c.joint_limit_faults;
-    const double fraction =
-        c.ticks > 0 ? static_cast<double>(faulted) / static_cast<double>(c.ticks) : 0.0;
-    const bool failed = c.ticks > 0 && 2 * faulted > c.ticks;
-    char buf[256];
-    if (failed) {
-      std::snprintf(buf, sizeof buf,
-                    "the device faulted on %.1f %% of the ticks (%llu of %llu): no force was "
-                    "rendered on them",
-                    100.0 * fraction, static_cast<unsigned long long>(faulted),
-                    static_cast<unsigned long long>(c.ticks));
-      warnings.emplace_back(buf);
-    }
-    if (c.joint_limit_faults > 0) {
-      std::snprintf(buf, sizeof buf,
-                    "%llu ticks read joint angles beyond the model's limits or joint rates "
-                    "beyond any hand's: zero torque on them",
-                    static_cast<unsigned long long>(c.joint_limit_faults));
-      warnings.emplace_back(buf);
-    }
-    for (const engine::SceneObjectInfo& o : sm.objects) {
-      if (o.world_index >= 0 && loop.started_inside(o.world_index)) {
-        warnings.push_back("the hand started inside '" + o.name +
-                           "': it was not felt until the hand was out of it");
-      }
-    }
-    double max_force = 0.0, energy = 0.0;
-    const std::size_t n = trace_.t.size();
-    for (std::size_t k = 0; k < n; ++k) {
-      const Eigen::Map<const Eigen::Vector3d> f(&trace_.force[3 * k]);
-      max_force = std::max(max_force, f.norm());
-      if (k > 0) {
-        const Eigen::Map<const Eigen::Vector3d> v(&trace_.tool_v[3 * k]);
-        energy += f.dot(v) * (trace_.t[k] - trace_.t[k - 1]);
-      }
-    }
+    const engine::RunHealth health = engine::assess_run(loop, sm);
     const auto u = [](std::uint64_t v) { return static_cast<long long>(v); };
     py::dict d;
     d["scene"] = scene_->path;
@@ -205,26 +167,18 @@ class PyEngine {
     d["mode"] = "virtual-time";
     d["duration_s"] = static_cast<double>(ticks_.load()) / rate();
     d["wall_time_s"] = wall_s_;
-    d["haptic_rate_hz"] = haptic_rate;
+    d["haptic_rate_hz"] = health.haptic_rate_hz;
     d["ticks"] = u(c.ticks);
     d["tick_us_p50"] = 1e6 * loop.compute_time().quantile(0.5);
     d["tick_us_p99"] = 1e6 * loop.compute_time().quantile(0.99);
     d["tick_us_p99_9"] = 1e6 * loop.compute_time().quantile(0.999);
     d["tick_us_max"] = 1e6 * loop.compute_time().max();
     d["period_us_p99"] = 1e6 * loop.period().quantile(0.99);
-    d["missed_deadlines"] = u(c.missed_deadlines);
-    d["device_faults"] = u(c.device_faults);
-    d["kinematic_faults"] = u(c.kinematic_faults);
-    d["joint_limit_faults"] = u(c.joint_limit_faults);
-    d["non_finite"] = u(c.non_finite);
-    d["runaway"] = u(c.runaway);
-    d["budget_overruns"] = u(c.budget_overruns);
-    d["watchdog_events"] = u(c.watchdog_events);
-    d["served_ticks"] = u(c.served_ticks);
-    d["device_failed"] = failed;
-    d["warnings"] = warnings;
-    d["max_force_n"] = max_force;
-    d["energy_into_hand_j"] = energy;
+    for (const engine::FaultCounter& f : engine::fault_counters(c)) d[f.key] = u(f.value);
+    d["device_failed"] = health.device_failed;
+    d["warnings"] = health.warnings;
+    d["max_force_n"] = trace_.figures.max_force_n();
+    d["energy_into_hand_j"] = trace_.figures.energy_into_hand_j();
     d["frames_rendered"] = 0;
     d["physics_steps"] = u(engine_->counters().physics_steps);
     d["physics_step_us_p50"] = 1e6 * engine_->physics_step_time().quantile(0.5);

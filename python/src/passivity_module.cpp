@@ -1,12 +1,12 @@
 // passivity_module.cpp: hapto.passivity.boundary(), one configuration of the 1-DOF
 // virtual-wall bench with the keys of `hapto passivity --json` (cli/passivity/one_dof.cpp):
-// the largest stable and passive K beside the bounds and the exact boundary.
+// the largest stable and passive K beside the bounds and the exact boundary, computed by
+// the same lab::passivity::run_one_dof.
 #include <algorithm>
 #include <cmath>
 
 #include "bindings.hpp"
-#include "hapto/lab/passivity_exact.hpp"
-#include "hapto/lab/passivity_search.hpp"
+#include "hapto/lab/passivity_one_dof.hpp"
 
 namespace hapto::python {
 
@@ -14,7 +14,6 @@ namespace {
 
 namespace pv = lab::passivity;
 constexpr const char* kWhere = "passivity.boundary";
-constexpr double kImpactSpeed = 0.02;  // the PC demo's impact speed [m/s], as the CLI's
 
 struct Setup {
   pv::AxisPlantDef plant;
@@ -22,110 +21,34 @@ struct Setup {
   pv::ContactRunDef run;
 };
 
-pv::EstimatorDef estimator_of(const std::string& s) {
-  pv::EstimatorDef e;
-  const std::string bad = std::string(kWhere) +
-                          ": estimator: expected backward, lowpass:HZ or window:N, got '" + s + "'";
-  try {
-    if (s == "backward") return e;
-    if (s.rfind("lowpass:", 0) == 0) {
-      e.kind = pv::EstimatorKind::low_pass;
-      std::size_t used = 0;
-      e.cutoff_hz = std::stod(s.substr(8), &used);
-      if (used != s.size() - 8 || !(e.cutoff_hz >= 1e-3 && e.cutoff_hz <= 1e6)) throw 0;
-      return e;
-    }
-    if (s.rfind("window:", 0) == 0) {
-      e.kind = pv::EstimatorKind::window_difference;
-      std::size_t used = 0;
-      e.window = std::stoi(s.substr(7), &used);
-      if (used != s.size() - 7 || e.window < 1 || e.window > 100000) throw 0;
-      return e;
-    }
-  } catch (...) {
-  }
-  throw py::value_error(bad);
-}
-
-double late_amplitude(const pv::ContactRun& r, double from) {
-  double a = 0.0;
-  for (std::size_t i = 0; i < r.t.size(); ++i)
-    if (r.t[i] >= from * r.duration_s) a = std::max(a, std::abs(r.x[i] - r.equilibrium_m));
-  return a;
-}
-
 py::dict pc_run(const pv::ContactRun& r, bool with_observer) {
   py::dict d;
   d["regime"] = pv::to_string(r.regime);
   d["growth_per_s"] = r.growth_per_s;
   d["contact_lost"] = r.contact_lost;
-  double a = 0.0;
-  for (std::size_t i = 0; i < r.t.size() && r.t[i] < 1.0; ++i)
-    a = std::max(a, std::abs(r.x[i] - r.equilibrium_m));
-  d["amplitude_first_second_m"] = a;
-  d["amplitude_last_tenth_m"] = late_amplitude(r, 0.9);
+  d["amplitude_first_second_m"] = pv::amplitude_first_second_m(r);
+  d["amplitude_last_tenth_m"] = pv::amplitude_last_tenth_m(r);
   d["true_energy_min_j"] = r.true_energy_min_j;
   if (with_observer) d["observed_energy_min_j"] = r.observed_energy_min_j;
   return d;
 }
 
-// everything the dict needs, computed without the GIL
-struct Result {
-  pv::TheoryBounds tb;
-  double exact = 0.0, exact_passive = 0.0;
-  pv::Boundary stable, passive;
-  pv::ContactRun below, above;
-  double pc_k = 0.0;
-  pv::ContactRun pc_off, pc_on;
-};
-
-Result compute(const Setup& s) {
-  Result r;
-  r.tb = pv::theory_bounds(s.plant, s.render);
-  r.exact = pv::exact_k_crit(s.plant, s.render);
-  r.exact_passive = pv::exact_k_passive(s.plant, s.render);
-  pv::SearchDef search;
-  search.k_max_n_per_m = 100.0 * std::max({r.tb.two_b_over_t_n_per_m, r.exact, 1.0});
-  r.stable = pv::find_k_stable(s.plant, s.render, s.run, search);
-  r.passive = pv::find_k_passive(s.plant, s.render, search);
-  pv::RenderDef rd = s.render;
-  rd.stiffness_n_per_m = 0.9 * r.stable.k_n_per_m;
-  r.below = pv::run_contact(s.plant, rd, s.run);
-  rd.stiffness_n_per_m = 1.1 * r.stable.k_n_per_m;
-  r.above = pv::run_contact(s.plant, rd, s.run);
-  if (s.render.pc.enabled) {  // the demo: a one-sided wall at 3x the Colgate bound
-    r.pc_k = 3.0 * (r.tb.colgate_n_per_m > 0.0 ? r.tb.colgate_n_per_m : r.tb.two_b_over_t_n_per_m);
-    pv::RenderDef w = s.render;
-    w.mode = pv::ContactMode::wall;
-    w.stiffness_n_per_m = r.pc_k;
-    pv::ContactRunDef run = s.run;
-    run.perturbation_rel = -1.0;
-    run.initial_velocity_m_per_s = -kImpactSpeed;
-    run.record = true;
-    w.pc.enabled = false;
-    r.pc_off = pv::run_contact(s.plant, w, run);
-    w.pc.enabled = true;
-    r.pc_on = pv::run_contact(s.plant, w, run);
-  }
-  return r;
-}
-
-py::dict to_dict(const Setup& s, const Result& r) {
+py::dict to_dict(const Setup& s, const pv::OneDofResult& r) {
   py::dict j;
   j["k_stable_max_n_per_m"] = r.stable.k_n_per_m;
   j["k_stable_capped"] = r.stable.capped;
   j["k_passive_max_n_per_m"] = r.passive.k_n_per_m;
   j["k_passive_capped"] = r.passive.capped;
-  j["colgate_bound_n_per_m"] = r.tb.colgate_n_per_m;
-  j["gil_bound_n_per_m"] = r.tb.gil_n_per_m;
-  if (std::isfinite(r.tb.abbott_okamura_n_per_m)) {
-    j["abbott_okamura_bound_n_per_m"] = r.tb.abbott_okamura_n_per_m;
-    j["two_fc_over_delta_n_per_m"] = r.tb.two_fc_over_delta_n_per_m;
+  j["colgate_bound_n_per_m"] = r.bounds.colgate_n_per_m;
+  j["gil_bound_n_per_m"] = r.bounds.gil_n_per_m;
+  if (std::isfinite(r.bounds.abbott_okamura_n_per_m)) {
+    j["abbott_okamura_bound_n_per_m"] = r.bounds.abbott_okamura_n_per_m;
+    j["two_fc_over_delta_n_per_m"] = r.bounds.two_fc_over_delta_n_per_m;
   }
-  j["two_b_over_t_n_per_m"] = r.tb.two_b_over_t_n_per_m;
-  j["exact_linear_k_crit_n_per_m"] = r.exact;
-  j["exact_linear_k_passive_n_per_m"] = r.exact_passive;
-  j["k_stable_vs_exact"] = r.exact > 0.0 ? r.stable.k_n_per_m / r.exact - 1.0 : 0.0;
+  j["two_b_over_t_n_per_m"] = r.bounds.two_b_over_t_n_per_m;
+  j["exact_linear_k_crit_n_per_m"] = r.exact_k_crit_n_per_m;
+  j["exact_linear_k_passive_n_per_m"] = r.exact_k_passive_n_per_m;
+  j["k_stable_vs_exact"] = r.k_stable_vs_exact;
   j["growth_at_0_9_k_stable_per_s"] = r.below.growth_per_s;
   j["growth_at_1_1_k_stable_per_s"] = r.above.growth_per_s;
   j["regime_at_0_9_k_stable"] = pv::to_string(r.below.regime);
@@ -171,10 +94,10 @@ py::dict to_dict(const Setup& s, const Result& r) {
   run["perturbation_rel"] = s.run.perturbation_rel;
   run["push_n"] = s.run.push_n;
   j["run"] = run;
-  if (rd.pc.enabled) {
+  if (r.pc_demo) {
     py::dict pc;
-    pc["k_n_per_m"] = r.pc_k;
-    pc["impact_speed_m_per_s"] = kImpactSpeed;
+    pc["k_n_per_m"] = r.pc_k_n_per_m;
+    pc["impact_speed_m_per_s"] = pv::kPcDemoImpactSpeed;
     pc["without_pc"] = pc_run(r.pc_off, false);
     pc["with_pc"] = pc_run(r.pc_on, true);
     j["pc_demo"] = pc;
@@ -216,7 +139,9 @@ py::dict boundary(py::handle mass, py::handle damping, py::handle period, py::ha
                           "'");
   }
   s.render.mode = m == "wall" ? pv::ContactMode::wall : pv::ContactMode::bilateral;
-  s.render.estimator = estimator_of(text_arg(estimator, kWhere, "estimator"));
+  // std::invalid_argument (a ValueError) naming the estimator
+  s.render.estimator = pv::parse_estimator(text_arg(estimator, kWhere, "estimator"),
+                                           std::string(kWhere) + ": estimator");
   if (!py::isinstance<py::bool_>(pc)) {
     throw py::type_error(std::string(kWhere) + ": pc: expected True or False");
   }
@@ -234,10 +159,11 @@ py::dict boundary(py::handle mass, py::handle damping, py::handle period, py::ha
                                : number_arg(pc_max_damping, kWhere, "pc_max_damping", 0.0, 1e12);
   s.run.duration_s = number_arg(duration, kWhere, "duration", 1e-3, 86400.0);
   s.run.push_n = number_arg(push, kWhere, "push", 0.0, 1e4);
-  Result r;
+  pv::OneDofResult r;
   {
     py::gil_scoped_release nogil;
-    r = compute(s);  // std::invalid_argument (a ValueError) naming a field it refuses
+    // std::invalid_argument (a ValueError) naming a field it refuses
+    r = pv::run_one_dof(s.plant, s.render, s.run);
   }
   return to_dict(s, r);
 }

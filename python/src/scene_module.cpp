@@ -4,6 +4,7 @@
 
 #include "bindings.hpp"
 #include "hapto/core/errors.hpp"
+#include "hapto/engine/scene/scene_check.hpp"
 #include "hapto/view/scene_render.hpp"
 #include "scene.hpp"
 
@@ -16,39 +17,27 @@ py::dict object_info(const engine::SceneObjectInfo& o) {
   d["name"] = o.name;
   d["triangles"] = o.triangles;
   d["bvh_build_ms"] = o.bvh_build_ms;
-  c["degenerate_dropped"] = o.clean.degenerate_dropped;
-  c["duplicate_dropped"] = o.clean.duplicate_dropped;
-  c["vertices_welded"] = o.clean.vertices_welded;
-  c["open_edges"] = o.clean.open_edges;
-  c["non_manifold_edges"] = o.clean.non_manifold_edges;
+  for (const engine::CleaningFigure& f : engine::cleaning_figures(o.clean)) c[f.key] = f.value;
   d["cleaning"] = c;
   return d;
 }
 
-// what `hapto scene check --json` prints (cli/scene_commands.cpp), key for key: a bad file
-// is reported in "errors", not raised
+// what `hapto scene check --json` prints (cli/scene_commands.cpp), key for key, from the
+// same engine::check_scene: a bad file is reported in "errors", not raised
 py::dict check(py::handle path_arg) {
   const std::string path = text_arg(path_arg, "scene.check", "path");
-  std::vector<std::string> errors;
-  engine::SceneModel model;
+  engine::SceneCheck r;
   {
     py::gil_scoped_release nogil;
-    try {
-      model = engine::load_scene(path);
-      view::check_display(model);  // what the first frame would refuse
-    } catch (const InputError& e) {
-      errors.push_back(e.what());
-    } catch (const std::exception& e) {
-      errors.push_back(path + ": " + e.what());
-    }
+    r = engine::check_scene(path, view::check_display);  // as `hapto scene check`
   }
   py::dict d;
   d["scene"] = path;
-  d["valid"] = errors.empty();
-  d["errors"] = errors;
-  d["warnings"] = model.warnings;
+  d["valid"] = r.valid();
+  d["errors"] = r.errors;
+  d["warnings"] = r.model.warnings;
   py::list objects;
-  for (const engine::SceneObjectInfo& o : model.objects) objects.append(object_info(o));
+  for (const engine::SceneObjectInfo& o : r.model.objects) objects.append(object_info(o));
   d["objects"] = objects;
   return d;
 }

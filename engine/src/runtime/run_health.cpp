@@ -1,14 +1,16 @@
-// run_health.cpp: a run's faults and warnings from the loop's counters.
-#include "cli/run_health.hpp"
+// run_health.cpp: a run's faults and warnings from the loop's counters, and its trace's
+// figures.
+#include "hapto/engine/runtime/run_health.hpp"
 
+#include <algorithm>
 #include <cstdio>
 
-namespace hapto::cli {
+namespace hapto::engine {
 
-RunHealth assess_run(const engine::HapticLoop& loop, const engine::SceneModel& scene) {
+RunHealth assess_run(const HapticLoop& loop, const SceneModel& scene) {
   RunHealth h;
   h.warnings = scene.warnings;  // the scene's own, located (compile_scene)
-  const engine::LoopCounters& c = loop.counters();
+  const LoopCounters& c = loop.counters();
   // the rate from the device's own clock, over the samples it actually delivered
   const double served_s = loop.served_device_time();
   if (served_s > 0.0 && c.served_ticks > 1) {
@@ -34,7 +36,7 @@ RunHealth assess_run(const engine::HapticLoop& loop, const engine::SceneModel& s
                   static_cast<unsigned long long>(c.joint_limit_faults));
     h.warnings.emplace_back(buf);
   }
-  for (const engine::SceneObjectInfo& o : scene.objects) {
+  for (const SceneObjectInfo& o : scene.objects) {
     if (o.world_index >= 0 && loop.started_inside(o.world_index)) {
       h.warnings.push_back("the hand started inside '" + o.name +
                            "': it was not felt until the hand was out of it");
@@ -43,17 +45,23 @@ RunHealth assess_run(const engine::HapticLoop& loop, const engine::SceneModel& s
   return h;
 }
 
-void add_fault_counters(Json& j, const engine::LoopCounters& c) {
-  const auto n = [](std::uint64_t v) { return static_cast<long long>(v); };
-  j.value("missed_deadlines", n(c.missed_deadlines));
-  j.value("device_faults", n(c.device_faults));
-  j.value("kinematic_faults", n(c.kinematic_faults));
-  j.value("joint_limit_faults", n(c.joint_limit_faults));
-  j.value("non_finite", n(c.non_finite));
-  j.value("runaway", n(c.runaway));
-  j.value("budget_overruns", n(c.budget_overruns));
-  j.value("watchdog_events", n(c.watchdog_events));
-  j.value("served_ticks", n(c.served_ticks));
+std::array<FaultCounter, 9> fault_counters(const LoopCounters& c) {
+  return {{{"missed_deadlines", c.missed_deadlines},
+           {"device_faults", c.device_faults},
+           {"kinematic_faults", c.kinematic_faults},
+           {"joint_limit_faults", c.joint_limit_faults},
+           {"non_finite", c.non_finite},
+           {"runaway", c.runaway},
+           {"budget_overruns", c.budget_overruns},
+           {"watchdog_events", c.watchdog_events},
+           {"served_ticks", c.served_ticks}}};
 }
 
-}  // namespace hapto::cli
+void TraceFigures::add(const HapticState& s) {
+  max_force_n_ = std::max(max_force_n_, s.force_W.norm());
+  if (any_) energy_j_ += s.force_W.dot(s.tool_v_W) * (s.t - last_t_);
+  last_t_ = s.t;
+  any_ = true;
+}
+
+}  // namespace hapto::engine
