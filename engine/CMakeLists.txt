@@ -24,6 +24,11 @@ hapto_library(engine
   src/soft/soft_validation.cpp
   src/soft/tet_lattice.cpp
   src/soft/tet_mesh.cpp
+  src/soft/volume_mesh_file.cpp
+  src/soft/volume_mesh_gmsh.cpp
+  src/soft/volume_mesh_tetgen.cpp
+  src/soft/volume_mesh_text.cpp
+  src/soft/volume_mesh_vtk.cpp
   src/haptics/haptic_bodies.cpp
   src/haptics/haptic_loop.cpp
   src/haptics/haptic_loop_thread.cpp

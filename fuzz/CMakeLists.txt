@@ -30,6 +30,12 @@ add_library(hapto_fuzz_code STATIC
   ${PROJECT_SOURCE_DIR}/engine/src/scene/mesh_import_stl.cpp
   ${PROJECT_SOURCE_DIR}/engine/src/scene/texture_check.cpp
   ${PROJECT_SOURCE_DIR}/engine/src/geometry/triangle_mesh.cpp
+  ${PROJECT_SOURCE_DIR}/engine/src/soft/tet_mesh.cpp
+  ${PROJECT_SOURCE_DIR}/engine/src/soft/volume_mesh_file.cpp
+  ${PROJECT_SOURCE_DIR}/engine/src/soft/volume_mesh_gmsh.cpp
+  ${PROJECT_SOURCE_DIR}/engine/src/soft/volume_mesh_tetgen.cpp
+  ${PROJECT_SOURCE_DIR}/engine/src/soft/volume_mesh_text.cpp
+  ${PROJECT_SOURCE_DIR}/engine/src/soft/volume_mesh_vtk.cpp
   ${PROJECT_SOURCE_DIR}/render/src/image.cpp)
 target_include_directories(hapto_fuzz_code PUBLIC ${PROJECT_SOURCE_DIR}/core/include
                                                   ${PROJECT_SOURCE_DIR}/device/include
@@ -55,3 +61,5 @@ hapto_fuzzer(fuzz_mesh_import fuzz_mesh_import.cpp)
 hapto_fuzzer(fuzz_texture fuzz_texture.cpp)
 # the serial frame Decoder, in chunks, with its invariants checked
 hapto_fuzzer(fuzz_serial fuzz_serial.cpp)
+# read_volume_mesh (gmsh, VTK legacy, TetGen) on temporary files; the first byte picks
+hapto_fuzzer(fuzz_volume_mesh fuzz_volume_mesh.cpp)

@@ -12,7 +12,7 @@ cd "$(dirname "$0")/.."
 seconds=${1:-45}
 seed=${HAPTO_FUZZ_SEED:-1}
 jobs=${HAPTO_JOBS:-$(nproc 2>/dev/null || echo 2)}
-targets=(fuzz_scene fuzz_mesh_import fuzz_serial fuzz_texture)
+targets=(fuzz_scene fuzz_mesh_import fuzz_serial fuzz_texture fuzz_volume_mesh)
 dir=build-fuzz
 if ! command -v clang++ >/dev/null; then
   echo "fuzz.sh: clang++ is missing (scripts/install-deps.sh installs it)" >&2

@@ -19,6 +19,9 @@ packages=(
   googletest libgtest-dev libgmock-dev libbenchmark-dev
   # assimp's own test models: the mesh-import robustness test loads every one
   assimp-testmodels
+  # volume meshes made by other tools for the volume-mesh readers' tests (engine/soft):
+  # TetGen itself, and meshio writing gmsh, VTK legacy and TetGen files
+  tetgen python3-meshio
   # the Python bindings (python/): pybind11 and numpy; pytest runs tests/python/, matplotlib
   # draws the examples' plots
   python3-pybind11 python3-numpy python3-pytest python3-matplotlib
