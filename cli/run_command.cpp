@@ -120,6 +120,10 @@ std::unique_ptr<device::HapticDevice> open_run_device(const engine::SceneModel& 
       def.virtual_time = !realtime;
       return engine::open_scene_ideal_device(scene, def);
     }
+    case device::DeviceKind::pointer:
+      throw UsageError(
+          "--device pointer: the pointer is moved in a window: hapto view --device "
+          "pointer");
     case device::DeviceKind::serial:
       break;
   }

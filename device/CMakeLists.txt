@@ -25,6 +25,7 @@ hapto_library(device
   src/model/workspace.cpp
   src/model/wrist.cpp
   src/sim/ideal_device.cpp
+  src/sim/pointer_device.cpp
   src/sim/sim_device.cpp
   src/sim/sim_plant.cpp
   ${embedded_model})

@@ -15,6 +15,8 @@ packages=(
   libembree-dev libassimp-dev libfcl-dev libccd-dev libbullet-dev libmeshoptimizer-dev
   # rendering (render/)
   libegl-dev libgl-dev libopengl-dev libegl-mesa0 libgl1-mesa-dri
+  # the live view (view/, hapto view): GLFW; its tests in a real window: Xvfb and xdotool
+  libglfw3-dev xvfb xdotool
   # tests and benchmarks
   googletest libgtest-dev libgmock-dev libbenchmark-dev
   # assimp's own test models: the mesh-import robustness test loads every one

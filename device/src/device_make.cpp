@@ -4,6 +4,7 @@
 #include "hapto/device/device_spec.hpp"
 #include "hapto/device/model/model_io.hpp"
 #include "hapto/device/sim/ideal_device.hpp"
+#include "hapto/device/sim/pointer_device.hpp"
 #include "hapto/device/sim/sim_device.hpp"
 #ifdef HAPTO_HAS_SERIAL
 #include "hapto/device/serial/serial_device.hpp"
@@ -27,6 +28,7 @@ std::unique_ptr<Device> make_device(const DeviceSpec& spec) {
       throw std::runtime_error("this build has no serial link");
 #endif
     case DeviceKind::ideal:
+    case DeviceKind::pointer:
       break;
   }
   throw std::invalid_argument("device '" + spec.text + "' has no joints");
@@ -39,6 +41,7 @@ std::unique_ptr<HapticDevice> make_haptic_device(const DeviceSpec& spec,
     def.virtual_time = false;
     return std::make_unique<IdealDevice>(def);
   }
+  if (spec.kind == DeviceKind::pointer) return std::make_unique<PointerDevice>();
   return std::make_unique<KinematicDevice>(make_device(spec), kinematics);
 }
 

@@ -26,11 +26,15 @@ DeviceSpec parse_device_spec(const std::string& text, const std::string& where, 
   } else if (kind == "ideal") {
     spec.kind = DeviceKind::ideal;
     if (has_argument) fail("ideal takes no argument: ideal");
+  } else if (kind == "pointer") {
+    spec.kind = DeviceKind::pointer;
+    if (has_argument) fail("pointer takes no argument: pointer");
   } else if (kind == "serial") {
     spec.kind = DeviceKind::serial;
     if (argument.empty()) fail("serial needs a path: serial:/dev/ttyACM0");
   } else {
-    fail("unknown device '" + text + "' (expected sim, sim:MODEL.yaml, ideal or serial:PATH)");
+    fail("unknown device '" + text +
+         "' (expected sim, sim:MODEL.yaml, ideal, pointer or serial:PATH)");
   }
   return spec;
 }

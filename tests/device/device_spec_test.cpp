@@ -29,6 +29,10 @@ TEST(DeviceSpec, EveryFormGivesItsKindAndFile) {
   EXPECT_FALSE(serial.simulated());
   EXPECT_EQ(serial.file, "/dev/ttyACM0");
   EXPECT_EQ(serial.text, "serial:/dev/ttyACM0");
+  const DeviceSpec pointer = parse_device_spec("pointer");
+  EXPECT_EQ(pointer.kind, DeviceKind::pointer);
+  EXPECT_FALSE(pointer.simulated());  // a hand moves it, on the wall clock
+  EXPECT_FALSE(pointer.has_joints());
 }
 
 TEST(DeviceSpec, ABadNameIsAnInputErrorWhereItWasGiven) {
@@ -45,9 +49,10 @@ TEST(DeviceSpec, ABadNameIsAnInputErrorWhereItWasGiven) {
     ADD_FAILURE() << text << ": accepted";
     return std::string();
   };
-  EXPECT_NE(refusal("phantom").find("expected sim, sim:MODEL.yaml, ideal or serial:PATH"),
+  EXPECT_NE(refusal("phantom").find("expected sim, sim:MODEL.yaml, ideal, pointer or serial:PATH"),
             std::string::npos);
   EXPECT_NE(refusal("").find("unknown device"), std::string::npos);
+  EXPECT_NE(refusal("pointer:x").find("pointer takes no argument"), std::string::npos);
   EXPECT_NE(refusal("sim:").find("sim:MODEL.yaml"), std::string::npos);
   EXPECT_NE(refusal("serial:").find("serial:/dev/ttyACM0"), std::string::npos);
   EXPECT_NE(refusal("Sim").find("unknown device 'Sim'"), std::string::npos);

@@ -5,6 +5,8 @@
 //   sim:MODEL.yaml   the simulated delta of a model file
 //   serial:PATH      the paper's prototype (or hapto-emulator) over the framed protocol
 //   ideal            a simulated 3-DOF Cartesian point mass, no kinematics (ideal_device.hpp)
+//   pointer          a 3-DOF Cartesian tool moved by a pointer, no force output
+//                    (pointer_device.hpp; `hapto view` moves it with the mouse)
 #pragma once
 
 #include <memory>
@@ -17,7 +19,7 @@
 
 namespace hapto::device {
 
-enum class DeviceKind { sim, serial, ideal };
+enum class DeviceKind { sim, serial, ideal, pointer };
 
 struct DeviceSpec {
   DeviceKind kind = DeviceKind::sim;
@@ -25,9 +27,9 @@ struct DeviceSpec {
   std::string text;  // the name as given
 
   // runs on the host's simulation (and may run on virtual time)
-  bool simulated() const noexcept { return kind != DeviceKind::serial; }
+  bool simulated() const noexcept { return kind == DeviceKind::sim || kind == DeviceKind::ideal; }
   // a mechanism with joints underneath (the delta), not a Cartesian device
-  bool has_joints() const noexcept { return kind != DeviceKind::ideal; }
+  bool has_joints() const noexcept { return kind == DeviceKind::sim || kind == DeviceKind::serial; }
 };
 
 // the device a name means; hapto::InputError naming `where` (a file or "--device"), its
@@ -44,7 +46,7 @@ DeviceModel device_model_of(const DeviceSpec& spec);
 std::unique_ptr<Device> make_device(const DeviceSpec& spec);
 
 // the Cartesian device the engine speaks to, not yet opened: the delta's joint device under
-// a KinematicDevice, or the ideal device on the wall clock
+// a KinematicDevice, the ideal device on the wall clock, or the pointer device
 std::unique_ptr<HapticDevice> make_haptic_device(const DeviceSpec& spec,
                                                  const KinematicDeviceDef& kinematics = {});
 
