@@ -29,6 +29,7 @@ add_library(hapto_cli STATIC
   run_trace.cpp
   scene_commands.cpp
   touch_command.cpp
+  view_command.cpp
   report_files.cpp)
 target_include_directories(hapto_cli PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(hapto_cli PUBLIC hapto::view hapto::lab)

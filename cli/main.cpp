@@ -19,6 +19,7 @@
 #include "cli/run_command.hpp"
 #include "cli/scene_commands.hpp"
 #include "cli/touch_command.hpp"
+#include "cli/view_command.hpp"
 #include "hapto/core/yaml_reader.hpp"
 
 namespace {
@@ -41,6 +42,7 @@ const char* kUsage =
     "  touch           press into a sphere-like mesh and slide: does it feel right?\n"
     "  scene check     validate a scene file and say what it would load\n"
     "  capture         headless frames of a scene (PNG, and MP4 with ffmpeg)\n"
+    "  view [SCENE]    the scene live in a window; --device pointer: the mouse moves the tool\n"
     "  passivity       largest stable and passive wall K, the bounds, PC; sweep: maps\n"
     "\n"
     "Every command takes --help; commands that report figures take --json.\n";
@@ -67,6 +69,7 @@ int run_command(const std::vector<std::string>& words) {
     if (words[0] == "passivity") return hapto::cli::run_passivity_command(rest);
     if (words[0] == "scene") return hapto::cli::run_scene_command(rest);
     if (words[0] == "capture") return hapto::cli::run_capture_command(rest);
+    if (words[0] == "view") return hapto::cli::run_view_command(rest);
     std::cerr << "hapto: unknown command '" << words[0] << "'\n\n" << kUsage;
     return 2;
   } catch (const hapto::cli::UsageError& e) {

@@ -27,6 +27,7 @@ add_library(hapto_render STATIC
   src/shading.cpp
   src/renderer.cpp
   src/frame_capture.cpp
+  src/window_output.cpp
   src/frame_writer.cpp
   src/video.cpp)
 add_library(hapto::render ALIAS hapto_render)

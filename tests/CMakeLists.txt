@@ -25,6 +25,7 @@ hapto_test(device_tests hapto::device
   device/capability_test.cpp
   device/device_spec_test.cpp
   device/ideal_device_test.cpp
+  device/pointer_device_test.cpp
   device/kinematic_device_test.cpp
   device/model_io_test.cpp
   device/sim_plant_test.cpp)
@@ -107,3 +108,9 @@ set_tests_properties(Architecture.TheCheckNamesEveryIncludeAgainstTheRule PROPER
   PASS_REGULAR_EXPRESSION
   "device/src/bad.cpp: device/ may not include hapto/engine/.*engine/src/geometry/bad.cpp: engine layer runtime/ is above.*render/src/bad.cpp: render/ may not include hapto/engine/"
   FAIL_REGULAR_EXPRESSION "fine.cpp")
+
+# the live view in a real window: Xvfb, xdotool, the view's screenshot key (docs/view.md)
+find_package(X11 REQUIRED)
+hapto_test(view_tests hapto::view view/live_view_test.cpp view/x11_client.cpp)
+add_dependencies(view_tests hapto)
+target_link_libraries(view_tests PRIVATE nlohmann_json::nlohmann_json X11::X11)

@@ -235,7 +235,41 @@ void check_def(const ContextDef& def) {
 
 struct EglContext::State {
   Candidate current;
+  bool owned = true;                 // false: adopted, its maker destroys it
+  EGLSurface draw = EGL_NO_SURFACE;  // an adopted context's surfaces
+  EGLSurface read = EGL_NO_SURFACE;
 };
+
+EglContext::EglContext(AdoptCurrentContext) {
+  Candidate c;
+  c.display = eglGetCurrentDisplay();
+  c.context = eglGetCurrentContext();
+  if (c.display == EGL_NO_DISPLAY || c.context == EGL_NO_CONTEXT) {
+    throw RenderUnavailable("hapto::render: no EGL context is current on this thread to adopt");
+  }
+  c.gl = detail::load_gl_api();
+  auto gl_string = [&](GLenum name) {
+    const GLubyte* s = c.gl.GetString(name);
+    return s == nullptr ? std::string() : std::string(reinterpret_cast<const char*>(s));
+  };
+  c.info.platform = "adopted";
+  const char* vendor = eglQueryString(c.display, EGL_VENDOR);
+  c.info.egl_vendor = vendor == nullptr ? "" : vendor;
+  c.info.gl_renderer = gl_string(GL_RENDERER);
+  c.info.gl_version = gl_string(GL_VERSION);
+  c.gl.GetIntegerv(GL_MAJOR_VERSION, &c.info.gl_major);
+  c.gl.GetIntegerv(GL_MINOR_VERSION, &c.info.gl_minor);
+  c.info.software = is_software_renderer(c.info.gl_renderer);
+  if (c.info.gl_major * 10 + c.info.gl_minor < 33) {
+    throw RenderUnavailable("hapto::render: the current context is OpenGL " + c.info.gl_version +
+                            ", the renderer needs desktop GL core >= 3.3");
+  }
+  state_ = std::make_unique<State>();
+  state_->current = c;
+  state_->owned = false;
+  state_->draw = eglGetCurrentSurface(EGL_DRAW);
+  state_->read = eglGetCurrentSurface(EGL_READ);
+}
 
 EglContext::EglContext(const ContextDef& requested) {
   const ContextDef def = apply_environment(requested);
@@ -329,7 +363,7 @@ EglContext::EglContext(const ContextDef& requested) {
 }
 
 EglContext::~EglContext() {
-  if (!state_) return;
+  if (!state_ || !state_->owned) return;
   const Candidate& c = state_->current;
   if (eglGetCurrentContext() == c.context) {
     eglMakeCurrent(c.display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
@@ -340,7 +374,7 @@ EglContext::~EglContext() {
 void EglContext::make_current() const {
   const Candidate& c = state_->current;
   if (eglBindAPI(EGL_OPENGL_API) == EGL_FALSE ||
-      eglMakeCurrent(c.display, EGL_NO_SURFACE, EGL_NO_SURFACE, c.context) == EGL_FALSE) {
+      eglMakeCurrent(c.display, state_->draw, state_->read, c.context) == EGL_FALSE) {
     throw std::runtime_error("hapto::render: eglMakeCurrent failed: " + last_egl_error());
   }
 }

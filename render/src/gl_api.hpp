@@ -25,6 +25,7 @@ namespace hapto::render::detail {
   X(FrontFace, FRONTFACE)                                           \
   X(DepthFunc, DEPTHFUNC)                                           \
   X(DepthMask, DEPTHMASK)                                           \
+  X(PolygonMode, POLYGONMODE)                                       \
   X(Finish, FINISH)                                                 \
   X(Flush, FLUSH)                                                   \
   X(GenFramebuffers, GENFRAMEBUFFERS)                               \
@@ -38,6 +39,8 @@ namespace hapto::render::detail {
   X(RenderbufferStorage, RENDERBUFFERSTORAGE)                       \
   X(RenderbufferStorageMultisample, RENDERBUFFERSTORAGEMULTISAMPLE) \
   X(BlitFramebuffer, BLITFRAMEBUFFER)                               \
+  X(FramebufferTexture2D, FRAMEBUFFERTEXTURE2D)                     \
+  X(DrawBuffer, DRAWBUFFER)                                         \
   X(ReadBuffer, READBUFFER)                                         \
   X(ReadPixels, READPIXELS)                                         \
   X(PixelStorei, PIXELSTOREI)                                       \
@@ -80,6 +83,7 @@ namespace hapto::render::detail {
   X(BindTexture, BINDTEXTURE)                                       \
   X(ActiveTexture, ACTIVETEXTURE)                                   \
   X(TexImage2D, TEXIMAGE2D)                                         \
+  X(TexSubImage2D, TEXSUBIMAGE2D)                                   \
   X(TexParameteri, TEXPARAMETERI)                                   \
   X(GenerateMipmap, GENERATEMIPMAP)                                 \
   X(DrawElements, DRAWELEMENTS)                                     \

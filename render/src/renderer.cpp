@@ -131,7 +131,7 @@ void Renderer::render(const RenderSnapshot& snapshot) {
   const detail::ShadingProgram::Uniforms& u = program_->uniforms();
 
   // the camera: matrices, frustum planes, and the scale from angular to pixel size
-  const CameraDef& cam = camera(snapshot.camera);
+  const CameraDef& cam = snapshot.view_camera ? *snapshot.view_camera : camera(snapshot.camera);
   view_projection_ = projection_matrix(cam, double(def_.width) / def_.height) * view_matrix(cam);
   frustum_planes(view_projection_, frustum_);
   eye_ = cam.eye;
@@ -173,8 +173,10 @@ void Renderer::render(const RenderSnapshot& snapshot) {
   stats_.objects_drawn = stats_.objects_culled = 0;
   stats_.triangles = 0;
   stats_.object_levels.assign(objects_.size(), -1);
+  if (snapshot.wireframe) gl.PolygonMode(GL_FRONT_AND_BACK, GL_LINE);
   draw_scene(objects_, snapshot.object_poses.empty() ? nullptr : &snapshot.object_poses, true);
   draw_scene(fixtures_, nullptr, false);
+  if (snapshot.wireframe) gl.PolygonMode(GL_FRONT_AND_BACK, GL_FILL);
   draw_overlay(snapshot);
 
   gl.BindVertexArray(0);

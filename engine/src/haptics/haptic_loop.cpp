@@ -228,6 +228,9 @@ void HapticLoop::publish_stage(TickData& k) noexcept {
   state_.force_scale = k.scale;
   state_.passivity_energy_j = pc_.energy_j;
   state_.passivity_damping = pc_.damping_n_s_per_m;
+  state_.compute_s = last_compute_s_;
+  state_.watchdog_events = counters_.watchdog_events;
+  state_.missed_deadlines = counters_.missed_deadlines;
   exchange_.state.write(state_);
 }
 
@@ -278,6 +281,7 @@ void HapticLoop::check_runaway(const TickData& k) noexcept {
 void HapticLoop::check_compute_budget(const TickData& k) noexcept {
   const double compute = def_.wall_clock() - k.wall_start_s + injected_delay_s_;
   compute_.record(compute);
+  last_compute_s_ = compute;
   if (compute > def_.compute_budget_s && !virtual_time_) {
     ++counters_.budget_overruns;
     trip_watchdog();

@@ -161,6 +161,10 @@ void Engine::physics_thread() noexcept {
       next = now;
     }
     take_haptic_state();
+    if (physics_paused_.load(std::memory_order_relaxed)) {
+      due = 0;  // paused: no steps, and none owed when it goes on
+      next = now + h;
+    }
     for (int i = 0; i < due && physics_; ++i) physics_step();
     next += due * h;
     maybe_frame(monotonic_seconds() - t0);

@@ -53,9 +53,16 @@ struct ContextInfo {
 // owns an EGL context, current on the constructing thread. OpenGL objects made with it
 // (Renderer, FrameCapture) must be used and destroyed on the thread where it is current,
 // and before it. the EGL display stays initialised (EGL shares it process-wide).
+// the EGL context current on this thread, made by someone else (a window toolkit: GLFW with
+// GLFW_EGL_CONTEXT_API), for the renderer to draw with; it is neither made nor destroyed here
+struct AdoptCurrentContext {};
+
 class EglContext {
  public:
   explicit EglContext(const ContextDef& def = {});  // throws RenderUnavailable
+  // wraps the current EGL context with its draw and read surfaces (make_current binds them);
+  // RenderUnavailable when none is current or it is older than desktop GL 3.3 core
+  explicit EglContext(AdoptCurrentContext);
   ~EglContext();
   EglContext(const EglContext&) = delete;
   EglContext& operator=(const EglContext&) = delete;

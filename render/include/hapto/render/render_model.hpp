@@ -171,7 +171,10 @@ struct RenderSnapshot {
   Eigen::Vector3d force = Eigen::Vector3d::Zero();           // on the user [N], drawn at the tool
   std::vector<Eigen::Vector3d> contacts{};                   // contact points [m]
   bool show_cursor = true, show_proxy = true, show_force = true, show_contacts = true;
-  int camera = 0;  // index into the model's cameras
+  bool wireframe = false;  // the scene's objects and fixtures as lines (the overlay stays solid)
+  int camera = 0;          // index into the model's cameras
+  // a camera of the viewer's own (an orbiting window): drawn from it instead of `camera`
+  std::optional<CameraDef> view_camera{};
 };
 
 }  // namespace hapto::render

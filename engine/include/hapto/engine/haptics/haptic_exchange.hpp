@@ -39,6 +39,10 @@ struct HapticState {
   double force_scale = 0.0;         // ramps and clipping applied to the force
   double passivity_energy_j = 0.0;  // observed energy into the environment (PC on) [J]
   double passivity_damping = 0.0;   // the damping the controller added this tick [N s/m]
+  // for live displays (the counters themselves are the haptic thread's)
+  double compute_s = 0.0;              // the last tick's compute time [s]
+  std::uint64_t watchdog_events = 0;   // LoopCounters::watchdog_events so far
+  std::uint64_t missed_deadlines = 0;  // LoopCounters::missed_deadlines so far
 };
 
 struct HapticExchange {

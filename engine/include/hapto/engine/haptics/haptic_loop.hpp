@@ -229,6 +229,7 @@ class HapticLoop {
   HapticState state_;
   LoopCounters counters_;
   DurationHistogram compute_, period_;
+  double last_compute_s_ = 0.0;  // published in HapticState::compute_s
   RealtimeReport rt_;
   HapticInput input_;
   device::ToolCommand last_command_;

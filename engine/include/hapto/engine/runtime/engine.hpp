@@ -93,6 +93,11 @@ class Engine {
   // the recording could not be written (disk full...): the run went on without it
   const std::string& recording_error() const noexcept { return recording_error_; }
 
+  // real time: the physics thread stops stepping (bodies hold still, frames go on) until
+  // unpaused; the haptic thread runs on. Any thread.
+  void set_physics_paused(bool paused) noexcept { physics_paused_.store(paused); }
+  bool physics_paused() const noexcept { return physics_paused_.load(); }
+
   // fault tests: the physics thread stops for this long at its next step [s]
   void inject_physics_stall(double seconds) noexcept { stall_s_.store(seconds); }
 
@@ -129,6 +134,7 @@ class Engine {
   std::thread thread_;
   std::atomic<bool> stop_physics_{false};
   std::atomic<double> stall_s_{0.0};
+  std::atomic<bool> physics_paused_{false};
   std::atomic<std::uint64_t> steps_now_{0};
 };
 
