@@ -111,7 +111,7 @@ BeamResult solve_cantilever(const BeamDef& def) {
   HAPTO_ASSERT(solver.solve(k, b, nullptr, u), "a clamped elastic beam is positive definite");
   BeamResult r;
   r.solve_ms = since_ms(t0);
-  r.tip_deflection_m = -f.dot(u) / def.load_n;  // the load's work-conjugate average of -u_z
+  r.tip_deflection_m = f.dot(u) / def.load_n;  // the load's work-conjugate average of -u_z
   const double inertia = w * t * t * t / 12.0;
   r.euler_bernoulli_m = def.load_n * l * l * l / (3.0 * def.youngs_modulus_pa * inertia);
   r.relative_error = (r.tip_deflection_m - r.euler_bernoulli_m) / r.euler_bernoulli_m;
@@ -134,14 +134,14 @@ IndentResult solve_indentation(const IndentDef& def) {
   check_soft_material(material, file);
   const double radius = def.indenter_radius_m, depth = def.depth_m;
   const double a = std::sqrt(radius * depth);
-  const double size = def.block_size_m > 0.0 ? def.block_size_m : 12.0 * a;
-  const double h = def.resolution_m > 0.0 ? def.resolution_m : 0.25 * a;
+  const double size = def.block_size_m > 0.0 ? def.block_size_m : 40.0 * a;
+  const double h = def.resolution_m > 0.0 ? def.resolution_m : a / 2.0;
   if (!std::isfinite(size) || !std::isfinite(h) || !(size > 2.0 * a))
     throw InputError(file, 0, 0, "block_size_m",
                      "must be finite and more than twice the contact radius sqrt(R D)");
   const auto t0 = std::chrono::steady_clock::now();
-  const std::vector<double> xy = lines_from_contact(h, 1.5 * a, size, def.grading);
-  std::vector<double> z = lines_from_contact(h, 1.5 * a, size, def.grading);
+  const std::vector<double> xy = lines_from_contact(h, 1.2 * a, size, def.grading);
+  std::vector<double> z = lines_from_contact(h, 1.2 * a, size, def.grading);
   for (double& v : z) v = -v;
   std::reverse(z.begin(), z.end());
   CorotationalFem fem(make_grid_tets(xy, xy, z, def.nodes_per_element, file), {material});

@@ -52,9 +52,10 @@ struct IndentDef {
   double indenter_radius_m = 0.01;
   double depth_m = 0.0005;
   double block_size_m = 0.0;  // the quarter block's edge (half the full block's width and
-                              // its depth); <= 0: 12 sqrt(R D)
-  double resolution_m = 0.0;  // the cell edge under the indenter; <= 0: sqrt(R D) / 4
-  double grading = 1.3;       // the growth of the cells away from the contact (>= 1)
+                              // its depth); <= 0: 40 sqrt(R D) (a rigid base nearer
+                              // stiffens the block: docs/soft.md)
+  double resolution_m = 0.0;  // the cell edge under the indenter; <= 0: sqrt(R D) / 2
+  double grading = 2.0;       // the growth of the cells beyond 1.2 sqrt(R D) (>= 1)
   int nodes_per_element = TetMesh::kQuadratic;
 };
 
