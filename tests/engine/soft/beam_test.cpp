@@ -43,7 +43,8 @@ TEST(SoftBeam, QuadraticTetsAreWithinThreePercentOfEulerBernoulli) {
     EXPECT_LT(std::abs(r.relative_error), 0.03)
         << "E " << def.youngs_modulus_pa << " nu " << def.poisson_ratio << " L/H "
         << def.length_m / def.height_m << " W/H " << def.width_m / def.height_m;
-    RecordProperty("relative_error_" + std::to_string(trial), std::to_string(r.relative_error));
+    RecordProperty("relative_error_" + std::to_string(trial),
+                   std::to_string(100.0 * r.relative_error) + " %");
   }
 }
 

@@ -17,6 +17,8 @@
 #include <cmath>
 #include <numbers>
 #include <random>
+#include <sstream>
+#include <string>
 
 #include <gtest/gtest.h>
 #include <Eigen/Dense>
@@ -34,6 +36,11 @@ std::mt19937& rng() {
   return r;
 }
 double uniform(double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng()); }
+std::string sci(double v) {
+  std::ostringstream os;
+  os << v;
+  return os.str();
+}
 double log_uniform(double a, double b) { return std::exp(uniform(std::log(a), std::log(b))); }
 
 SoftMaterialDef random_material() {
@@ -188,7 +195,7 @@ TEST(SoftValidation, PatchTestReproducesAUniformStrainInside) {
       const double error = patch_test(mesh, random_material(), g);
       EXPECT_LT(error, 1e-9) << per << " trial " << trial;
       RecordProperty("patch_max_rel_error_" + std::to_string(per) + "_" + std::to_string(trial),
-                     std::to_string(error));
+                     sci(error));
     }
 }
 
@@ -200,6 +207,8 @@ TEST(SoftValidation, RigidRotationHasNoElasticForce) {
       const double rel =
           rotation_test(mesh, random_material(), random_rotation(std::numbers::pi / 2), t);
       EXPECT_LT(rel, 1e-9) << per << " trial " << trial;
+      RecordProperty("rotation_max_rel_force_" + std::to_string(per) + "_" + std::to_string(trial),
+                     sci(rel));
     }
 }
 

@@ -40,7 +40,8 @@ TEST(SoftHertz, ForceIsWithinTenPercentOfHertz) {
     const double spacing = 0.5 * r.hertz_contact_radius_m / 2.0;  // 10-node: half a cell
     EXPECT_NEAR(r.contact_radius_m, r.hertz_contact_radius_m, 2.0 * spacing);
     EXPECT_GT(r.contact_nodes, 3u);
-    RecordProperty("relative_error_" + std::to_string(trial), std::to_string(r.relative_error));
+    RecordProperty("relative_error_" + std::to_string(trial),
+                   std::to_string(100.0 * r.relative_error) + " %");
   }
 }
 
