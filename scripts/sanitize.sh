@@ -75,8 +75,10 @@ else
   # `hapto run` over it) stay in the normal pass, and so do the minute of
   # simulated time of the grasped body and the delta-axes passivity sweep (3 and 2 minutes
   # here; shorter dual-rate and passivity tests run the same code), the 315-frame capture
-  # of the peg scene (the shorter capture tests run the same path), and the install tests
-  # (an instrumented install cannot link an uninstrumented consumer)
+  # of the peg scene (the shorter capture tests run the same path), the install tests
+  # (an instrumented install cannot link an uninstrumented consumer), and the live view in
+  # a real window (a real-time run driven through Xvfb; X11's and GLFW's process-lifetime
+  # allocations have no leak suppressions yet: the refusal without a display does run)
   ctest --output-on-failure -j"$jobs" \
-        -E "install_|HapticTick|AllocateNothing|Experiment|GravityCompensation|EnergyBalance|MainJob|Robustness|AssimpTestModels|Million|RealTime|ThreadKeeps|StalledPhysics|GraspedBodyEnergy|PassivityDevice\\.DeltaAxes|SerialLink|HaptoRunDrives|Cli\\.Capture|CapturePhysics|Cli\\.Eval"
+        -E "View\\.ThePointer|install_|HapticTick|AllocateNothing|Experiment|GravityCompensation|EnergyBalance|MainJob|Robustness|AssimpTestModels|Million|RealTime|ThreadKeeps|StalledPhysics|GraspedBodyEnergy|PassivityDevice\\.DeltaAxes|SerialLink|HaptoRunDrives|Cli\\.Capture|CapturePhysics|Cli\\.Eval"
 fi

@@ -6,7 +6,7 @@ find_package(meshoptimizer REQUIRED)
 find_package(assimp REQUIRED)
 find_package(glfw3 3.3 REQUIRED)
 find_package(PkgConfig REQUIRED)
-pkg_check_modules(VIEW_CAIRO REQUIRED IMPORTED_TARGET cairo)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)  # (the name the installed config gives it)
 hapto_library(view
   src/display_import.cpp
   src/live_view.cpp
@@ -14,4 +14,4 @@ hapto_library(view
   src/scene_render.cpp)
 target_link_libraries(hapto_view PUBLIC hapto::engine hapto::render
                                  PRIVATE meshoptimizer::meshoptimizer assimp::assimp glfw
-                                         PkgConfig::VIEW_CAIRO)
+                                         PkgConfig::CAIRO)

@@ -137,9 +137,11 @@ TEST(PointerDevice, ATargetSetFromAnotherThreadIsNeverSeenTorn) {
     for (int k = 0; !done.load(); k = (k + 1) % 1000)
       d.set_target(Eigen::Vector3d::Constant(k * 1e-3));
   });
+  // read until the writer's targets have been seen 200 times, however late the writer
+  // thread starts on a loaded machine (the bound only guards against a hang)
   int torn = 0, moved = 0;
   Eigen::Vector3d last = d.position();
-  for (int k = 0; k < 200000; ++k) {
+  for (long k = 0; moved <= 200 && k < 2'000'000'000L; ++k) {
     const ToolSample s = tick(d);
     if (s.p_DT.x() != s.p_DT.y() || s.p_DT.y() != s.p_DT.z()) ++torn;
     if (s.p_DT != last) ++moved;
