@@ -134,6 +134,22 @@ std::unique_ptr<device::HapticDevice> open_run_device(const engine::SceneModel& 
 
 }  // namespace
 
+SceneChoice choose_scene_and_device(const Args& args) {
+  SceneChoice c;
+  c.have_scene = !args.positional().empty();
+  c.scene_file = c.have_scene ? args.positional()[0] : "scenes/default.yaml";
+  c.scene = c.have_scene ? engine::load_scene(c.scene_file)
+                         : engine::compile_scene(engine::parse_scene_text(
+                               embedded_default_scene_yaml(), "scenes/default.yaml (embedded)"));
+  c.device_name = args.text("--device", c.scene.def.device);
+  const engine::SceneDef& d = c.scene.def;
+  c.device_spec = args.has("--device")
+                      ? device::parse_device_spec(c.device_name, "--device")
+                      : device::parse_device_spec(c.device_name, d.device_at.file, d.device_at.line,
+                                                  d.device_at.column, d.device_at.field);
+  return c;
+}
+
 int run_run_command(const std::vector<std::string>& argv) {
   Args args(
       "run", argv,
@@ -156,18 +172,12 @@ int run_run_command(const std::vector<std::string>& argv) {
     return 0;
   }
   // the scene, the device, the mode
-  const bool have_scene = !args.positional().empty();
-  const std::string scene_file = have_scene ? args.positional()[0] : "scenes/default.yaml";
-  const engine::SceneModel scene =
-      have_scene ? engine::load_scene(scene_file)
-                 : engine::compile_scene(engine::parse_scene_text(
-                       embedded_default_scene_yaml(), "scenes/default.yaml (embedded)"));
-  const std::string device_name = args.text("--device", scene.def.device);
-  const device::DeviceSpec device_spec =
-      args.has("--device") ? device::parse_device_spec(device_name, "--device")
-                           : device::parse_device_spec(
-                                 device_name, scene.def.device_at.file, scene.def.device_at.line,
-                                 scene.def.device_at.column, scene.def.device_at.field);
+  const SceneChoice choice = choose_scene_and_device(args);
+  const bool have_scene = choice.have_scene;
+  const std::string& scene_file = choice.scene_file;
+  const engine::SceneModel& scene = choice.scene;
+  const std::string& device_name = choice.device_name;
+  const device::DeviceSpec& device_spec = choice.device_spec;
   const bool simulated = device_spec.simulated();
   if (args.has("--realtime") && args.has("--virtual-time")) {
     throw UsageError("--realtime and --virtual-time: choose one");

@@ -4,6 +4,10 @@
 #include <string>
 #include <vector>
 
+#include "cli/args.hpp"
+#include "hapto/device/device_spec.hpp"
+#include "hapto/engine/scene/scene_model.hpp"
+
 namespace hapto::cli {
 
 int run_run_command(const std::vector<std::string>& argv);
@@ -12,5 +16,16 @@ int run_replay_command(const std::vector<std::string>& argv);
 
 // the embedded copy of scenes/default.yaml (the main job runs it with no scene given)
 const char* embedded_default_scene_yaml();
+
+// what `run` and `view` run: the scene given (or the embedded default) and the device,
+// --device or the scene's device: line (its errors located there)
+struct SceneChoice {
+  bool have_scene = false;
+  std::string scene_file;
+  engine::SceneModel scene;
+  std::string device_name;
+  device::DeviceSpec device_spec;
+};
+SceneChoice choose_scene_and_device(const Args& args);
 
 }  // namespace hapto::cli

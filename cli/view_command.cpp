@@ -120,18 +120,12 @@ int run_view_command(const std::vector<std::string>& argv) {
     std::cerr << "hapto view: " << *why << "\n";
     return 2;
   }
-  const bool have_scene = !args.positional().empty();
-  const std::string scene_file = have_scene ? args.positional()[0] : "scenes/default.yaml";
-  const engine::SceneModel scene =
-      have_scene ? engine::load_scene(scene_file)
-                 : engine::compile_scene(engine::parse_scene_text(
-                       embedded_default_scene_yaml(), "scenes/default.yaml (embedded)"));
-  const std::string device_name = args.text("--device", scene.def.device);
-  const device::DeviceSpec spec =
-      args.has("--device") ? device::parse_device_spec(device_name, "--device")
-                           : device::parse_device_spec(
-                                 device_name, scene.def.device_at.file, scene.def.device_at.line,
-                                 scene.def.device_at.column, scene.def.device_at.field);
+  const SceneChoice choice = choose_scene_and_device(args);
+  const bool have_scene = choice.have_scene;
+  const std::string& scene_file = choice.scene_file;
+  const engine::SceneModel& scene = choice.scene;
+  const std::string& device_name = choice.device_name;
+  const device::DeviceSpec& spec = choice.device_spec;
   int width = 960, height = 720;
   if (args.has("--size")) args.frame_size(width, height);
   const double duration = args.number("--duration", 0.0, 0.0, 86400.0);
