@@ -67,6 +67,15 @@ void plot_torques(const std::string& path, const std::string& title, const lab::
 
 }  // namespace
 
+std::string write_summary_json(const std::string& out_dir, const std::string& json) {
+  try {
+    write_file_atomic((std::filesystem::path(out_dir) / "summary.json").string(), json + "\n");
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "";
+}
+
 void write_file_atomic(const std::string& path, const std::string& text) {
   // a name of its own beside path (PATH.XXXXXX): no file already there is touched
   std::string tmp = path + ".XXXXXX";

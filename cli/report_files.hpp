@@ -17,6 +17,10 @@ namespace hapto::cli {
 // naming the path
 void write_file_atomic(const std::string& path, const std::string& text);
 
+// a run's summary, OUT_DIR/summary.json, written atomically; the error's message, or ""
+// when written (a run that ended keeps its figures on stdout even when the disk is full)
+std::string write_summary_json(const std::string& out_dir, const std::string& json);
+
 // a and b are the same file however spelled ("..", symlinks, hard links); paths compared
 // by identity, never by spelling
 bool same_file(const std::filesystem::path& a, const std::filesystem::path& b);

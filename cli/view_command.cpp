@@ -221,12 +221,7 @@ int run_view_command(const std::vector<std::string>& argv) {
   if (!engine.recording_error().empty()) j.value("recording_error", engine.recording_error());
   j.value("out_dir", out);
   j.end_object();
-  std::string summary_error;
-  try {
-    write_file_atomic((std::filesystem::path(out) / "summary.json").string(), j.str() + "\n");
-  } catch (const std::exception& e) {
-    summary_error = e.what();
-  }
+  const std::string summary_error = write_summary_json(out, j.str());
   if (args.has("--json")) {
     std::cout << j.str() << "\n";
   } else {
