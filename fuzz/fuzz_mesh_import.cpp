@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <string>
 
+#include "fuzz_scratch.hpp"
 #include "hapto/core/yaml_reader.hpp"
 #include "hapto/engine/scene/mesh_import.hpp"
 
@@ -24,25 +25,9 @@ namespace {
 constexpr std::array<const char*, 7> kExtensions = {".obj", ".stl", ".ply", ".off",
                                                     ".glb", ".dae", ".gltf"};
 
-// one scratch file per extension and process, removed at exit
-struct Scratch {
-  std::filesystem::path dir = std::filesystem::temp_directory_path() /
-                              ("hapto_fuzz_mesh_" + std::to_string(static_cast<long>(getpid())));
-  Scratch() { std::filesystem::create_directories(dir); }
-  ~Scratch() {
-    std::error_code ec;
-    std::filesystem::remove_all(dir, ec);
-  }
-};
-
 std::string write_input(const char* extension, const std::uint8_t* data, std::size_t size) {
-  static const Scratch scratch;
-  const std::string path = (scratch.dir / (std::string("input") + extension)).string();
-  std::FILE* f = std::fopen(path.c_str(), "wb");
-  if (f == nullptr) __builtin_trap();  // the scratch folder must be writable
-  if (size > 0 && std::fwrite(data, 1, size, f) != size) __builtin_trap();
-  std::fclose(f);
-  return path;
+  static const hapto_fuzz::Scratch scratch("fuzz_mesh");
+  return hapto_fuzz::write_scratch_file(scratch, std::string("input") + extension, data, size);
 }
 
 }  // namespace

@@ -16,30 +16,15 @@
 #include <filesystem>
 #include <string>
 
+#include "fuzz_scratch.hpp"
 #include "hapto/core/errors.hpp"
 #include "hapto/engine/soft/volume_mesh_file.hpp"
 
 namespace {
 
-// one scratch folder per process, removed at exit
-struct Scratch {
-  std::filesystem::path dir = std::filesystem::temp_directory_path() /
-                              ("hapto_fuzz_volume_" + std::to_string(static_cast<long>(getpid())));
-  Scratch() { std::filesystem::create_directories(dir); }
-  ~Scratch() {
-    std::error_code ec;
-    std::filesystem::remove_all(dir, ec);
-  }
-};
-
 std::string write_file(const char* name, const std::uint8_t* data, std::size_t size) {
-  static const Scratch scratch;
-  const std::string path = (scratch.dir / name).string();
-  std::FILE* f = std::fopen(path.c_str(), "wb");
-  if (f == nullptr) __builtin_trap();  // the scratch folder must be writable
-  if (size > 0 && std::fwrite(data, 1, size, f) != size) __builtin_trap();
-  std::fclose(f);
-  return path;
+  static const hapto_fuzz::Scratch scratch("fuzz_volume");
+  return hapto_fuzz::write_scratch_file(scratch, name, data, size);
 }
 
 }  // namespace
