@@ -1,13 +1,8 @@
 // report_files.cpp: CSV and PNG plots of the Figs. 6-8 trajectory.
 #include "cli/report_files.hpp"
 
-#include <sys/stat.h>
-#include <unistd.h>
-
 #include <algorithm>
-#include <cerrno>
 #include <cstdio>
-#include <cstring>
 #include <filesystem>
 #include <sstream>
 #include <stdexcept>
@@ -21,10 +16,6 @@ namespace plot = hapto::lab::plot;
 namespace {
 
 const plot::Rgb kJointColour[3] = {{200, 30, 30}, {30, 90, 200}, {20, 150, 60}};
-
-std::string fail_message(const std::string& path, const char* what) {
-  return "cannot write '" + path + "': " + what;
-}
 
 // the absolute path with symlinks and ".." resolved as far as it exists, without a
 // trailing separator
@@ -76,33 +67,6 @@ std::string write_summary_json(const std::string& out_dir, const std::string& js
   return "";
 }
 
-void write_file_atomic(const std::string& path, const std::string& text) {
-  // a name of its own beside path (PATH.XXXXXX): no file already there is touched
-  std::string tmp = path + ".XXXXXX";
-  const int fd = ::mkstemp(tmp.data());
-  std::FILE* f = fd < 0 ? nullptr : ::fdopen(fd, "wb");
-  if (f == nullptr) {
-    const int err = errno;
-    if (fd >= 0) {
-      ::close(fd);
-      std::remove(tmp.c_str());
-    }
-    throw std::runtime_error(fail_message(path, std::strerror(err)));
-  }
-  (void)::fchmod(fd, 0644);
-  const bool wrote = std::fwrite(text.data(), 1, text.size(), f) == text.size();
-  const int saved = errno;
-  const bool closed = std::fclose(f) == 0;
-  if (!wrote || !closed) {
-    std::remove(tmp.c_str());
-    throw std::runtime_error(fail_message(path, std::strerror(wrote ? errno : saved)));
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    const int err = errno;
-    std::remove(tmp.c_str());
-    throw std::runtime_error(fail_message(path, std::strerror(err)));
-  }
-}
 
 bool same_file(const std::filesystem::path& a, const std::filesystem::path& b) {
   std::error_code ec;

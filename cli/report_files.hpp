@@ -6,16 +6,14 @@
 #include <vector>
 
 #include "cli/args.hpp"
+#include "hapto/core/output_files.hpp"
 #include "hapto/device/model/model.hpp"
 #include "hapto/engine/scene/scene_model.hpp"
 #include "hapto/lab/report.hpp"
 
 namespace hapto::cli {
 
-// writes text to path through a temporary file of its own (PATH.XXXXXX) and a rename, so
-// a failure never leaves a half-written file nor touches another; std::runtime_error
-// naming the path
-void write_file_atomic(const std::string& path, const std::string& text);
+using hapto::write_file_atomic;  // (hapto/core/output_files.hpp)
 
 // a run's summary, OUT_DIR/summary.json, written atomically; the error's message, or ""
 // when written (a run that ended keeps its figures on stdout even when the disk is full)

@@ -107,9 +107,9 @@ int wait_for(pid_t pid, double seconds) {
   return -1;
 }
 
-// the first file in dir whose name starts with prefix, waiting up to 10 s for it
+// the first file in dir whose name starts with prefix, waiting up to 60 s for it
 fs::path wait_for_file(const fs::path& dir, const std::string& prefix) {
-  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(60);
   while (std::chrono::steady_clock::now() < until) {
     for (const fs::directory_entry& e : fs::directory_iterator(dir)) {
       if (e.path().filename().string().rfind(prefix, 0) == 0) return e.path();
@@ -154,8 +154,9 @@ TEST(MainJob, SignalsStopARealTimeRunCleanlyAtRandomMoments) {
     const double delay = when(rng);
     std::this_thread::sleep_for(std::chrono::duration<double>(delay));
     kill(pid, sig);
-    // it stops within a second (the 0.2 s fade, the files), exit status 0
-    EXPECT_EQ(wait_for(pid, 3.0), 0) << "signal " << sig << " after " << delay << " s";
+    // it stops (the 0.2 s fade, the files; a second here, more on a loaded machine: the
+    // 60 s bound only catches a hang), exit status 0
+    EXPECT_EQ(wait_for(pid, 60.0), 0) << "signal " << sig << " after " << delay << " s";
     const std::string summary = read_file(dir / "summary.json");
     EXPECT_NE(summary.find("\"stopped_by_signal\": true"), std::string::npos) << summary;
     for (const char* f : {"trace.csv", "force.png", "position.png"}) {

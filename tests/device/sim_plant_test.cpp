@@ -182,12 +182,6 @@ TEST(SimDevice, EncodersReportWholeCountsAndNanBecomesZero) {
   EXPECT_TRUE(dev.last_sent().tau.isZero(0.0));
 }
 
-}  // namespace
-}  // namespace hapto::device
-
-namespace hapto::device {
-namespace {
-
 // the scripted hand pulls the handle 2 cm along y over a second; the device follows
 TEST(SimDevice, ScriptedHandLeadsTheHandle) {
   SimDevice dev(testing::delta7());
@@ -226,13 +220,61 @@ TEST(SimDevice, RealTimeModeFollowsTheClock) {
   dev.open();
   EXPECT_FALSE(dev.advance(1e-3));  // the caller does not drive the clock
   JointSample a, b;
+  const double wall_0 = monotonic_seconds();
   ASSERT_TRUE(dev.read(a));
+  const double wall_1 = monotonic_seconds();
   timespec ts{0, 30 * 1000 * 1000};
   nanosleep(&ts, nullptr);
+  const double wall_2 = monotonic_seconds();
   ASSERT_TRUE(dev.read(b));
-  EXPECT_GE(b.t - a.t, 0.029);
-  EXPECT_LT(b.t - a.t, 1.0);
+  const double wall_3 = monotonic_seconds();
+  // the plant's clock moved as the wall's did between the reads (to an internal step)
+  EXPECT_GE(b.t - a.t, (wall_2 - wall_1) - 1e-4);
+  EXPECT_LE(b.t - a.t, (wall_3 - wall_0) + 1e-4);
   EXPECT_GT(b.sequence, a.sequence);
+}
+
+// a wall clock the test steps by hand
+double g_clock_s = 0.0;
+double stepped_clock() noexcept { return g_clock_s; }
+
+// real time on a host that fell 1 s behind (a stall): the read integrates only the last
+// max_catch_up_s and skips the rest, so one read costs a bounded time; its clock still
+// follows the wall, and the motion equals max_catch_up_s of virtual time
+TEST(SimDevice, RealTimeReadFarBehindSkipsAllButTheLastCatchUp) {
+  g_clock_s = 50.0;
+  SimDef def;
+  def.virtual_time = false;
+  def.quantize_encoders = false;
+  def.wall_clock = &stepped_clock;
+  SimDevice late(testing::delta7(), def);
+  late.open();
+  JointSample a, b;
+  ASSERT_TRUE(late.read(a));
+  g_clock_s += 1.0;
+  ASSERT_TRUE(late.read(b));
+  EXPECT_NEAR(b.t - a.t, 1.0, 1.01e-4);  // whole internal steps: within one
+  EXPECT_NEAR(late.skipped_s(), 1.0 - def.max_catch_up_s, 1e-9);
+
+  SimDef vdef;
+  vdef.quantize_encoders = false;
+  SimDevice ref(testing::delta7(), vdef);
+  ref.open();
+  JointSample r0, r;
+  ASSERT_TRUE(ref.read(r0));
+  ref.advance(def.max_catch_up_s);
+  ASSERT_TRUE(ref.read(r));
+  // unpowered, the device falls under its weight: 20 ms of that fall, not 1 s of it
+  const double fall = (r.alpha - r0.alpha).norm();
+  ASSERT_GT(fall, 1e-6);
+  EXPECT_LT((b.alpha - r.alpha).norm(), 0.05 * fall);
+  EXPECT_EQ(ref.skipped_s(), 0.0);
+}
+
+TEST(SimDevice, ACatchUpShorterThanOneStepIsRefused) {
+  SimDef def;
+  def.max_catch_up_s = 1e-5;
+  EXPECT_THROW(SimDevice(testing::delta7(), def), std::invalid_argument);
 }
 
 }  // namespace

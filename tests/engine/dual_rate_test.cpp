@@ -26,6 +26,7 @@
 #include "hapto/engine/runtime/engine.hpp"
 #include "hapto/engine/runtime/replay.hpp"
 #include "hapto/engine/scene/scene_device.hpp"
+#include "tests/wait_until.hpp"
 
 namespace hapto::engine {
 namespace {
@@ -183,7 +184,10 @@ TEST(DualRate, RecordingReplaysBitForBitFromARealTimeRun) {
     Engine engine(scene, *dev, def);
     engine.record(path, "test.yaml", "sim");
     engine.start();
-    sleep_until_seconds(monotonic_seconds() + 0.8);
+    // 0.8 s of the device's clock, and the physics steps in it
+    EXPECT_TRUE(hapto_test::wait_until([&] {
+      return engine.haptic().device_time_now() > 0.8 && engine.physics_steps_now() > 300;
+    }));
     engine.stop();
   }
   const Recording rec = read_recording(path);
@@ -259,6 +263,9 @@ TEST(DualRate, StopRequestFadesTheForceOutOverTheRamp) {
 }
 
 TEST(DualRate, StalledPhysicsThreadDoesNotStallTheHapticThread) {
+  // the physics thread stands until the stop; the haptic clock must go on meanwhile. No
+  // wall-clock margin: the test waits for the stall to begin, then for 0.1 s of haptic
+  // time to pass, however slowly a loaded or sanitized machine gets there
   const SceneModel scene = scene_of(kBall, "{ gravity_m_s2: [0, 0, 0] }", kPush);
   auto dev = device_for(scene, false);
   EngineDef def = engine_def_for(scene);
@@ -266,20 +273,22 @@ TEST(DualRate, StalledPhysicsThreadDoesNotStallTheHapticThread) {
   def.haptic.lock_memory = false;
   Engine engine(scene, *dev, def);
   engine.start();
-  sleep_until_seconds(monotonic_seconds() + 0.2);
-  engine.inject_physics_stall(0.5);
-  sleep_until_seconds(monotonic_seconds() + 0.05);
+  engine.inject_physics_stall(3600.0);
+  ASSERT_TRUE(hapto_test::wait_until([&] { return engine.physics_stalled_now(); }));
   const std::uint64_t steps0 = engine.physics_steps_now();
   const double t0 = engine.haptic().device_time_now();
-  sleep_until_seconds(monotonic_seconds() + 0.3);
+  const bool haptic_went_on =
+      hapto_test::wait_until([&] { return engine.haptic().device_time_now() - t0 > 0.1; });
   const std::uint64_t steps1 = engine.physics_steps_now();
-  const double t1 = engine.haptic().device_time_now();
+  const bool still_stalled = engine.physics_stalled_now();
   engine.stop();
-  // the physics thread stood still, the haptic clock went on (0.3 s here; a sanitizer
-  // build, whose simulated plant cannot keep real time, gets ~0.06 s: the bound is loose)
+  EXPECT_TRUE(haptic_went_on);
+  EXPECT_TRUE(still_stalled);
   EXPECT_EQ(steps1, steps0);
-  EXPECT_GT(t1 - t0, 0.02);
-  EXPECT_GT(engine.counters().physics_dropped_steps, 300u);
+  // the device's clock follows the wall clock, so >= 0.1 s of 1 ms steps fell due in the
+  // stall; the schedule restarted instead of racing through them
+  EXPECT_GE(engine.counters().physics_dropped_steps, 90u);
+  EXPECT_FALSE(engine.physics_stalled_now());
 }
 
 TEST(MassProperties, MeshIntegralsMatchTheAnalyticSolids) {

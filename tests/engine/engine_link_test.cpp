@@ -23,6 +23,7 @@
 #include "hapto/device/device.hpp"
 #include "hapto/engine/runtime/engine.hpp"
 #include "tests/device/emulator_process.hpp"
+#include "tests/wait_until.hpp"
 
 namespace hapto::engine {
 namespace {
@@ -44,44 +45,51 @@ EngineDef realtime_def(const SceneModel& scene) {
   return def;
 }
 
-// the floor scene in real time on the emulator (started with `flags`) for `seconds`
+// the floor scene in real time on the emulator (started with `flags`) until `done` holds
+// of the running loop (readiness, not a wall-clock time: a loaded machine gets there late)
 struct LinkRun {
+  bool done = false;               // `done` held before the hang bound
   LoopCounters counters;
-  double stop_s = 0.0;             // how long stop() took
+  bool ramped_down = false;        // stop() faded out, not cut short by its bound
   device::JointCommand last_sent;  // the last command sent
 };
-LinkRun run_on_emulator(const std::vector<std::string>& flags, double seconds) {
+template <typename Done>
+LinkRun run_on_emulator(const std::vector<std::string>& flags, Done done) {
   Emulator emu(flags);
   const SceneModel scene = floor_scene();
   auto dev = device::open_device("serial:" + emu.path());
   dev->open();
   Engine engine(scene, *dev, realtime_def(scene));
   engine.start();
-  sleep_until_seconds(monotonic_seconds() + seconds);
-  const double t_stop = monotonic_seconds();
-  engine.stop();
   LinkRun out;
-  out.stop_s = monotonic_seconds() - t_stop;
+  out.done = hapto_test::wait_until([&] { return done(engine.haptic()); });
+  engine.stop();
+  out.ramped_down = engine.stopped();
   out.counters = engine.haptic().counters();
   out.last_sent = dev->last_sent();
   return out;
 }
 
 TEST(EngineLink, LinkClosedMidRunGivesZeroTorqueAndTheLoopGoesOn) {
-  const LinkRun run = run_on_emulator({"--close-after-ms", "500"}, 1.2);
-  EXPECT_LT(run.stop_s, 1.0);
+  // 300 failed reads after the close at 0.5 s: the loop went on ticking without a link
+  const LinkRun run = run_on_emulator({"--close-after-ms", "500"}, [](const HapticLoop& loop) {
+    return loop.device_faults_now() > 300;
+  });
+  ASSERT_TRUE(run.done);
+  EXPECT_TRUE(run.ramped_down);  // stop() returned by fading out, the link gone
   const LoopCounters& c = run.counters;
-  // ~0.7 s of ticks after the close, each a fault with zero torque
-  EXPECT_GT(c.device_faults, 200u);
-  EXPECT_GT(c.ticks, 600u);  // (of ~1200: margin for a sanitizer build)
+  EXPECT_GT(c.ticks, c.device_faults);  // the ticks before the close read the link
   EXPECT_EQ(c.non_finite, 0u);
   EXPECT_EQ(run.last_sent.tau.norm(), 0.0);
 }
 
 TEST(EngineLink, CorruptFramesAreDroppedAndNothingNonFiniteIsSent) {
-  const LinkRun run = run_on_emulator({"--corrupt-every", "40"}, 1.0);
+  // 1000 ticks: ~25 corrupt frames among them
+  const LinkRun run = run_on_emulator(
+      {"--corrupt-every", "40"}, [](const HapticLoop& loop) { return loop.ticks_now() >= 1000; });
+  ASSERT_TRUE(run.done);
   const LoopCounters& c = run.counters;
-  EXPECT_GT(c.ticks, 500u);  // (of ~1000)
+  EXPECT_GE(c.ticks, 1000u);
   EXPECT_EQ(c.non_finite, 0u);
   EXPECT_EQ(c.kinematic_faults, 0u);
   EXPECT_TRUE(run.last_sent.tau.allFinite());

@@ -21,6 +21,7 @@
 #include "hapto/device/sim/ideal_device.hpp"
 #include "hapto/device/sim/sim_device.hpp"
 #include "hapto/engine/haptics/haptic_loop.hpp"
+#include "tests/wait_until.hpp"
 
 namespace hapto::engine {
 namespace {
@@ -217,9 +218,9 @@ TEST(HapticLoop, ThreadKeepsItsPeriodInRealTime) {
   const HapticWorld world = plane_below(0.005);
   HapticLoop loop(dev, world);
   loop.start();
-  std::this_thread::sleep_for(std::chrono::milliseconds(400));
+  EXPECT_TRUE(hapto_test::wait_until([&] { return loop.ticks_now() >= 400; }));
   loop.stop();
-  EXPECT_GT(loop.counters().ticks, 200u);
+  EXPECT_GE(loop.counters().ticks, 400u);
   EXPECT_NEAR(loop.period().quantile(0.5), 1e-3, 0.3e-3);
   EXPECT_FALSE(loop.realtime().memory_lock.empty());
   EXPECT_TRUE(dev.last_sent().tau.isZero(0.0));  // stop leaves zero torque

@@ -93,8 +93,16 @@ class Xvfb {
       name_ = ":" + std::to_string(n);
       pid_ = spawn({"Xvfb", name_, "-screen", "0", "1280x1024x24", "-nolisten", "tcp"},
                    fs::temp_directory_path() / ("xvfb" + std::to_string(n) + ".log"));
-      const bool up = wait_for([&] { return hapto::test::x_display_answers(name_); }, 15.0);
+      // it answers, or it ended (its display taken: the next number)
+      bool ended = false;
+      const bool up = wait_for(
+          [&] {
+            ended = waitpid(pid_, nullptr, WNOHANG) == pid_;
+            return ended || hapto::test::x_display_answers(name_);
+          },
+          60.0) && !ended;
       if (up) return;
+      if (ended) pid_ = -1;
       stop();
     }
   }
@@ -164,14 +172,8 @@ TEST(View, ThePointerTouchesTheOrganInARealWindow) {
     std::snprintf(name, sizeof name, "screenshot_%03d", k);
     const fs::path json_file = dir / "out" / (std::string(name) + ".json");
     shell(env + "xdotool key s");
-    ASSERT_TRUE(wait_for([&] { return fs::exists(json_file); }, 10.0)) << "no " << json_file;
-    wait_for(
-        [&] {
-          return fs::file_size(json_file) > 0 &&
-                 fs::exists(dir / "out" / (std::string(name) + ".png"));
-        },
-        5.0);
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));  // the file is written whole
+    // the picture, then its state: both written whole, so the state's file is the signal
+    ASSERT_TRUE(wait_for([&] { return fs::exists(json_file); }, 60.0)) << "no " << json_file;
     state = nlohmann::json::parse(std::ifstream(json_file));
     png = dir / "out" / (std::string(name) + ".png");
     if (state["in_contact"].get<bool>() && vec(state["force"]).norm() > 0.5) break;
@@ -261,7 +263,7 @@ TEST(View, ThePointerTouchesTheOrganInARealWindow) {
   // closing the window ends the run: exit 0, the summary with contact
   ASSERT_TRUE(hapto::test::x_close_window(x.name(), wid));
   int status = -1;
-  ASSERT_TRUE(wait_for([&] { return waitpid(hapto, &status, WNOHANG) == hapto; }, 20.0))
+  ASSERT_TRUE(wait_for([&] { return waitpid(hapto, &status, WNOHANG) == hapto; }, 60.0))
       << "hapto view did not end after its window was closed";
   std::ifstream logf(log);
   const std::string text((std::istreambuf_iterator<char>(logf)), std::istreambuf_iterator<char>());

@@ -9,7 +9,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <mutex>
 #include <sstream>
 #include <vector>
@@ -18,6 +17,7 @@
 #include <GLFW/glfw3.h>
 
 #include "hapto/core/clock.hpp"
+#include "hapto/core/output_files.hpp"
 #include "hapto/core/triple_buffer.hpp"
 #include "hapto/render/egl_context.hpp"
 #include "hapto/render/png_file.hpp"
@@ -322,7 +322,13 @@ struct LiveView::Impl {
     char name[64];
     std::snprintf(name, sizeof name, "screenshot_%03d", screenshots);
     const std::filesystem::path base = std::filesystem::path(def.screenshot_dir) / name;
-    image::write_png(base.string() + ".png", render::read_window(*context, w, h));
+    // (a screenshot that cannot be written is said on stderr; the view goes on)
+    try {
+      image::write_png(base.string() + ".png", render::read_window(*context, w, h));
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "hapto view: %s\n", e.what());
+      return;
+    }
     // the state it shows, so the off-screen renderer can draw the same frame
     std::ostringstream j;
     const render::CameraDef c = *snap.view_camera;
@@ -357,7 +363,12 @@ struct LiveView::Impl {
                          std::to_string(kHudWidth) + ", " + std::to_string(kHudHeight) + "]"
                    : std::string("null"))
       << "\n}\n";
-    std::ofstream(base.string() + ".json") << j.str();
+    // whole or not at all: a reader that sees the file sees the state it shows
+    try {
+      write_file_atomic(base.string() + ".json", j.str());
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "hapto view: %s\n", e.what());
+    }
     last_screenshot = base.string() + ".png";
     ++screenshots;
   }

@@ -27,6 +27,9 @@ SimDevice::SimDevice(DeviceModel model, SimDef def)
   if (!(def_.internal_rate_hz >= 10000.0)) {
     throw std::invalid_argument("SimDef.internal_rate_hz must be at least 10 kHz");
   }
+  if (!(def_.max_catch_up_s >= 1.0 / def_.internal_rate_hz)) {
+    throw std::invalid_argument("SimDef.max_catch_up_s must be at least one internal step");
+  }
   const Eigen::Vector3d start =
       def_.start_position.isZero() ? this->model().workspace.centre : def_.start_position;
   if (!place_at(start)) throw std::invalid_argument("SimDef.start_position is unreachable");
@@ -80,6 +83,11 @@ bool SimDevice::read(JointSample& s) noexcept {
     }
     const double h = 1.0 / def_.internal_rate_hz;
     const double now = def_.wall_clock() - wall_start_s_;
+    const double behind = now - def_.max_catch_up_s - plant_.time();
+    if (behind > 0.0) {
+      plant_.skip_to(plant_.time() + behind);
+      skipped_s_ += behind;
+    }
     const JointCommand& cmd = last_sent();
     int guard = 0;
     while (plant_.time() + h <= now && guard++ < 100000) plant_.step(h, cmd.tau, cmd.gripper_tau);

@@ -213,6 +213,8 @@ void HapticLoop::publish_stage(TickData& k) noexcept {
   const device::JointTelemetry* joints = device_.joints();
   state_.t = k.sample.t;
   t_now_.store(k.sample.t, std::memory_order_relaxed);
+  ticks_now_.store(counters_.ticks, std::memory_order_relaxed);
+  faults_now_.store(counters_.device_faults, std::memory_order_relaxed);
   state_.tick = counters_.ticks;
   state_.tool_W = k.p_W;
   state_.tool_v_W = k.v_W;

@@ -1,6 +1,7 @@
 // engine.cpp: the two threads (or one, in virtual time) and their exchange.
 #include "hapto/engine/runtime/engine.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -146,7 +147,7 @@ void Engine::physics_thread() noexcept {
   double next = t0 + h;
   while (!stop_physics_.load(std::memory_order_relaxed)) {
     const double stall = stall_s_.exchange(0.0);
-    if (stall > 0.0) sleep_until_seconds(monotonic_seconds() + stall);
+    if (stall > 0.0) stall_physics(stall);
     const double now = monotonic_seconds();
     if (now < next) {
       sleep_until_seconds(next);
@@ -176,6 +177,15 @@ void Engine::physics_thread() noexcept {
     } catch (...) {
     }
   }
+}
+
+void Engine::stall_physics(double seconds) noexcept {
+  stalled_.store(true);
+  const double until = monotonic_seconds() + seconds;
+  while (!stop_physics_.load(std::memory_order_relaxed) && monotonic_seconds() < until) {
+    sleep_until_seconds(std::min(until, monotonic_seconds() + 1e-3));
+  }
+  stalled_.store(false);
 }
 
 void Engine::start() {

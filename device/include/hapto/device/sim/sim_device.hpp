@@ -9,7 +9,10 @@
 //
 // Clock: in virtual time the caller advances the plant (advance(dt)), typically one
 // haptic period per tick, faster than real time and bit-for-bit repeatable. In real
-// time, read() first integrates up to the monotonic clock.
+// time, read() first integrates up to the monotonic clock; a host too slow or stalled to
+// keep up integrates at most max_catch_up_s per read and skips the rest of the gap (the
+// plant holds its state across it, skipped_s() counts it), so a read's cost is bounded
+// and a plant slower than real time cannot starve the haptic thread.
 #pragma once
 
 #include <cstdint>
@@ -27,6 +30,7 @@ struct SimDef {
   bool virtual_time = true;
   WallClock wall_clock = &monotonic_seconds;      // what real time follows
   double internal_rate_hz = 10000.0;              // plant integration rate [Hz], >= 10 kHz
+  double max_catch_up_s = 0.02;                   // real time: most plant time one read integrates [s]
   PlantDef plant;                                 // friction, lag, cable, limits (sim_plant.hpp)
   bool quantize_encoders = true;                  // report angles in whole encoder counts
   Eigen::Vector3d start_position{0.0, 0.0, 0.0};  // [m]; zero: the workspace centre
@@ -45,6 +49,8 @@ class SimDevice final : public Device {
   // false, doing nothing, on real time)
   bool advance(double dt) noexcept override;
   double time() const noexcept { return plant_.time(); }
+  // real time: plant time skipped, not integrated, because the host fell behind [s]
+  double skipped_s() const noexcept { return skipped_s_; }
 
   // put the device at rest at p (frame D); false when p is unreachable
   bool place_at(const Eigen::Vector3d& p);
@@ -70,6 +76,7 @@ class SimDevice final : public Device {
   std::uint32_t sequence_ = 0;
   double wall_start_s_ = 0.0;
   bool clock_started_ = false;
+  double skipped_s_ = 0.0;
   // velocity estimate from quantized angles between reads
   Eigen::Vector3d last_alpha_q_ = Eigen::Vector3d::Zero();
   double last_read_t_ = -1.0;

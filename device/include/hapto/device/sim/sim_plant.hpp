@@ -68,6 +68,8 @@ class SimPlant {
   void reset(const Eigen::Vector3d& alpha);
   // one RK4 step of h seconds with motor torque commands tau_cmd [N m, joint side]
   void step(double h, const Eigen::Vector3d& tau_cmd, double gripper_tau_cmd) noexcept;
+  // the clock jumps to t (if later), the state held: a gap the host could not integrate
+  void skip_to(double t) noexcept { t_ = t > t_ ? t : t_; }
 
   void set_hand(const HandDef& hand);
   void set_sensor(const SensorDef& sensor) { sensor_ = sensor; }

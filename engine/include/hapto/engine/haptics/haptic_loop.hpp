@@ -140,6 +140,12 @@ class HapticLoop {
   void reset_proxy() noexcept { proxy_placed_ = false; }
   // the device time of the latest tick, safe to read from any thread while it runs [s]
   double device_time_now() const noexcept { return t_now_.load(std::memory_order_relaxed); }
+  // the ticks run so far and those the device failed, safe to read from any thread while
+  // it runs (counters() is the loop thread's own)
+  std::uint64_t ticks_now() const noexcept { return ticks_now_.load(std::memory_order_relaxed); }
+  std::uint64_t device_faults_now() const noexcept {
+    return faults_now_.load(std::memory_order_relaxed);
+  }
   // device time of the first tick the device served (-1 before it) [s]
   double first_tick_time() const noexcept { return t_start_; }
   const ProxyState& proxy() const noexcept { return proxy_; }
@@ -254,6 +260,8 @@ class HapticLoop {
   std::atomic<bool> ramp_down_requested_{false};
   std::atomic<bool> ramped_down_{false};
   std::atomic<double> t_now_{0.0};
+  std::atomic<std::uint64_t> ticks_now_{0};
+  std::atomic<std::uint64_t> faults_now_{0};
 
   std::thread thread_;
   std::atomic<bool> running_{false};

@@ -98,14 +98,17 @@ class Engine {
   void set_physics_paused(bool paused) noexcept { physics_paused_.store(paused); }
   bool physics_paused() const noexcept { return physics_paused_.load(); }
 
-  // fault tests: the physics thread stops for this long at its next step [s]
+  // fault tests: the physics thread stops for this long at its next step [s] (a stop
+  // ends the stall); physics_stalled_now() is true while it stands
   void inject_physics_stall(double seconds) noexcept { stall_s_.store(seconds); }
+  bool physics_stalled_now() const noexcept { return stalled_.load(); }
 
  private:
   void physics_step() noexcept;  // one step: impulses in, step, poses out
   void maybe_frame(double t) noexcept;
   void take_haptic_state() noexcept;  // newest state from the mailbox, to the trace
   void physics_thread() noexcept;
+  void stall_physics(double seconds) noexcept;  // the injected stall, ended by a stop
   void drain_recording() noexcept;
 
   Engine(const SceneModel& scene, std::unique_ptr<device::KinematicDevice> owned,
@@ -134,6 +137,7 @@ class Engine {
   std::thread thread_;
   std::atomic<bool> stop_physics_{false};
   std::atomic<double> stall_s_{0.0};
+  std::atomic<bool> stalled_{false};
   std::atomic<bool> physics_paused_{false};
   std::atomic<std::uint64_t> steps_now_{0};
 };
