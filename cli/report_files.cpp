@@ -67,7 +67,6 @@ std::string write_summary_json(const std::string& out_dir, const std::string& js
   return "";
 }
 
-
 bool same_file(const std::filesystem::path& a, const std::filesystem::path& b) {
   std::error_code ec;
   return std::filesystem::equivalent(a, b, ec) || resolved(a) == resolved(b);

@@ -48,7 +48,7 @@ EngineDef realtime_def(const SceneModel& scene) {
 // the floor scene in real time on the emulator (started with `flags`) until `done` holds
 // of the running loop (readiness, not a wall-clock time: a loaded machine gets there late)
 struct LinkRun {
-  bool done = false;               // `done` held before the hang bound
+  bool done = false;  // `done` held before the hang bound
   LoopCounters counters;
   bool ramped_down = false;        // stop() faded out, not cut short by its bound
   device::JointCommand last_sent;  // the last command sent

@@ -96,11 +96,12 @@ class Xvfb {
       // it answers, or it ended (its display taken: the next number)
       bool ended = false;
       const bool up = wait_for(
-          [&] {
-            ended = waitpid(pid_, nullptr, WNOHANG) == pid_;
-            return ended || hapto::test::x_display_answers(name_);
-          },
-          60.0) && !ended;
+                          [&] {
+                            ended = waitpid(pid_, nullptr, WNOHANG) == pid_;
+                            return ended || hapto::test::x_display_answers(name_);
+                          },
+                          60.0) &&
+                      !ended;
       if (up) return;
       if (ended) pid_ = -1;
       stop();

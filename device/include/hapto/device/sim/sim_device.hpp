@@ -28,11 +28,11 @@ namespace hapto::device {
 
 struct SimDef {
   bool virtual_time = true;
-  WallClock wall_clock = &monotonic_seconds;      // what real time follows
-  double internal_rate_hz = 10000.0;              // plant integration rate [Hz], >= 10 kHz
-  double max_catch_up_s = 0.02;                   // real time: most plant time one read integrates [s]
-  PlantDef plant;                                 // friction, lag, cable, limits (sim_plant.hpp)
-  bool quantize_encoders = true;                  // report angles in whole encoder counts
+  WallClock wall_clock = &monotonic_seconds;  // what real time follows
+  double internal_rate_hz = 10000.0;          // plant integration rate [Hz], >= 10 kHz
+  double max_catch_up_s = 0.02;               // real time: most plant time one read integrates [s]
+  PlantDef plant;                             // friction, lag, cable, limits (sim_plant.hpp)
+  bool quantize_encoders = true;              // report angles in whole encoder counts
   Eigen::Vector3d start_position{0.0, 0.0, 0.0};  // [m]; zero: the workspace centre
 };
 
