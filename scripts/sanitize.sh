@@ -27,20 +27,20 @@ case "$kind" in
   tsan)
     flags="-fsanitize=thread -fno-omit-frame-pointer"
     opt="-O2 -g1"
-    targets=(engine_tests dual_rate_tests serial_tests engine_link_tests render_tests lab_tests hapto-emulator
-             example_capture)
-    # the tests that run threads: the loop thread, the triple buffer, the pty link, the
-    # frame writer, the experiments on two threads, the dual-rate engine (suites named
-    # *DualRate* or *Engine*)
-    filter="HapticLoop|TripleBuffer|Serial|Emulator|FrameWriter|Capture|GravityExperiment|StaticExperiment|DualRate|Engine"
+    targets=(core_tests engine_tests dual_rate_tests serial_tests engine_link_tests render_tests
+             hapto-emulator example_capture)
+    # the tests that run threads: parallel_for (the experiments' and sweeps' runner), the
+    # loop thread, the triple buffer, the pty link, the frame writer, the dual-rate engine
+    # (suites named *DualRate* or *Engine*)
+    filter="ParallelFor|HapticLoop|TripleBuffer|Serial|Emulator|FrameWriter|Capture|DualRate|Engine"
     # left out: the tests that hold a 1 kHz real-time pace (the simulated device's plant runs
     # slower than real time under TSan, so the pace breaks, not the code; the same for the
     # emulator's 1 kHz stream and `hapto run` over it, whose threads the other serial and
-    # engine-link tests run), a second run of the same parallel gravity experiment, and the
-    # minute of simulated time of the grasped body (the other dual-rate tests run the same
-    # threads), and the static-force experiment (three minutes under TSan; the gravity
-    # experiment runs the same parallel_for workers)
-    exclude="install_|ThreadKeeps|RealTimeRun|StreamsAt1kHz|HaptoRunDrives|GravityExperiment\\.Fig10|GraspedBodyEnergy|StaticExperiment"
+    # engine-link tests run), and the minute of simulated time of the grasped body (the
+    # other dual-rate tests run the same threads). The experiments run their jobs through
+    # parallel_for, which ParallelFor.* runs here (the gravity experiment took 100 s of this
+    # pass for the same workers)
+    exclude="install_|ThreadKeeps|RealTimeRun|StreamsAt1kHz|HaptoRunDrives|GraspedBodyEnergy"
     # races inside Mesa's llvmpipe (not instrumented) are not ours (scripts/tsan.supp)
     export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$PWD/scripts/tsan.supp"
     ;;
@@ -78,7 +78,12 @@ else
   # of the peg scene (the shorter capture tests run the same path), the install tests
   # (an instrumented install cannot link an uninstrumented consumer), and the live view in
   # a real window (a real-time run driven through Xvfb; X11's and GLFW's process-lifetime
-  # allocations have no leak suppressions yet: the refusal without a display does run)
+  # allocations have no leak suppressions yet: the refusal without a display does run).
+  # And five that are 20-40x slower here and whose code shorter tests run under ASan: every
+  # report's awkward paths (290 s; the other Outputs.* write the same files), every device
+  # model (90 s; the other DeviceSafety.*), the wall scene's passivity bench (87 s; the
+  # loop passivity test), the Hertz indentations (65 s; the FEM's beam, patch and body
+  # tests) and the assembly example (42 s; the other examples)
   ctest --output-on-failure -j"$jobs" \
-        -E "View\\.ThePointer|install_|HapticTick|AllocateNothing|Experiment|GravityCompensation|EnergyBalance|MainJob|Robustness|AssimpTestModels|Million|RealTime|ThreadKeeps|StalledPhysics|GraspedBodyEnergy|PassivityDevice\\.DeltaAxes|SerialLink|HaptoRunDrives|Cli\\.Capture|CapturePhysics|Cli\\.Eval"
+        -E "Outputs\\.EveryReport|DeviceSafety\\.EveryAcceptedDeviceModel|PassivityScene\\.WallScene|SoftHertz|Example\\.Assembly|View\\.ThePointer|install_|HapticTick|AllocateNothing|Experiment|GravityCompensation|EnergyBalance|MainJob|Robustness|AssimpTestModels|Million|RealTime|ThreadKeeps|GraspedBodyEnergy|PassivityDevice\\.DeltaAxes|SerialLink|HaptoRunDrives|Cli\\.Capture|CapturePhysics|Cli\\.Eval"
 fi

@@ -15,7 +15,8 @@ function(hapto_test name module)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
-hapto_test(core_tests hapto::core core/errors_test.cpp core/input_file_test.cpp)
+hapto_test(core_tests hapto::core core/errors_test.cpp core/input_file_test.cpp
+  core/parallel_for_test.cpp)
 
 hapto_test(device_tests hapto::device
   device/kinematics_test.cpp
