@@ -21,6 +21,8 @@ void init_device(py::module_& m);     // device_module.cpp: hapto.device
 void init_scene(py::module_& m);      // scene_module.cpp: hapto.scene
 void init_engine(py::module_& m);     // engine_module.cpp: hapto.Engine
 void init_passivity(py::module_& m);  // passivity_module.cpp: hapto.passivity
+void init_recording(py::module_& m);  // recording_module.cpp: hapto.read_recording
+void init_probe(py::module_& m);      // probe_module.cpp: hapto.touch
 
 // poses of 3 numbers: a (3,) or (N, 3) array-like of real numbers, as a C-contiguous
 // float64 (N, 3) array (a copy only when the input is not one already)

@@ -15,4 +15,6 @@ PYBIND11_MODULE(_hapto, m) {
   hp::init_engine(m);
   py::module_ passivity = m.def_submodule("passivity", "the 1-DOF virtual-wall passivity bench");
   hp::init_passivity(passivity);
+  hp::init_recording(m);
+  hp::init_probe(m);
 }

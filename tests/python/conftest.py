@@ -6,7 +6,10 @@
 import json
 import os
 import pathlib
+import signal
 import subprocess
+import threading
+import time
 
 import pytest
 
@@ -33,6 +36,27 @@ def cli_json(*args, expect=0):
 def close(a, b, rel=1e-9, abs_=1e-12):
     """The JSON writer keeps 10 significant digits: equal within that."""
     return abs(a - b) <= max(rel * max(abs(a), abs(b)), abs_)
+
+
+def assert_ctrl_c_stops(call, under_way=lambda: True, within_s=0.2):
+    """A SIGINT, sent once under_way() says the call has started, stops call() with
+    KeyboardInterrupt within within_s seconds."""
+    sent = []
+
+    def interrupt():
+        time.sleep(0.05)
+        while not under_way():
+            time.sleep(0.0005)
+        sent.append(time.monotonic())
+        os.kill(os.getpid(), signal.SIGINT)
+
+    t = threading.Thread(target=interrupt)
+    t.start()
+    with pytest.raises(KeyboardInterrupt):
+        call()
+    caught = time.monotonic()
+    t.join()
+    assert caught - sent[0] < within_s
 
 
 @pytest.fixture(scope="session")

@@ -2,16 +2,12 @@
 # the same ticks, forces and energy: virtual time repeats bit for bit), its trace and state,
 # step() against run(), the ideal device, bad arguments, and Ctrl-C: a thread sends SIGINT
 # once the run is under way and KeyboardInterrupt arrives within 0.2 s.
-import os
-import signal
-import threading
-import time
 
 import numpy as np
 import pytest
 
 import hapto
-from conftest import SOURCE_DIR, cli_json, close
+from conftest import SOURCE_DIR, assert_ctrl_c_stops, cli_json, close
 
 DEFAULT = str(SOURCE_DIR / "scenes" / "default.yaml")
 WALL = str(SOURCE_DIR / "scenes" / "wall.yaml")
@@ -114,21 +110,8 @@ def test_bad_arguments():
 
 def test_ctrl_c_stops_a_run_within_0_2_s():
     e = hapto.Engine(DEFAULT)
-    sent = []
-
-    def interrupt():
-        while e.ticks == 0:  # the run is under way (run() lets go of the GIL between chunks)
-            time.sleep(0.0005)
-        sent.append(time.monotonic())
-        os.kill(os.getpid(), signal.SIGINT)
-
-    t = threading.Thread(target=interrupt)
-    t.start()
-    with pytest.raises(KeyboardInterrupt):
-        e.run(3600.0)
-    caught = time.monotonic()
-    t.join()
-    assert caught - sent[0] < 0.2
+    # under way once a tick has run (run() lets go of the GIL between chunks)
+    assert_ctrl_c_stops(lambda: e.run(3600.0), under_way=lambda: e.ticks > 0)
     ran = e.ticks
     assert 0 < ran < 3600 * 1000
     assert e.summary()["stopped_by_signal"] and e.summary()["ticks"] == ran
