@@ -2,7 +2,9 @@
 // own while the calling thread, without the GIL, waits for it and looks for a signal every
 // 20 ms; on Ctrl-C the caller raises KeyboardInterrupt at once and the call finishes in the
 // background, its result thrown away. So the call must own everything it uses: capture by
-// value, never a reference into the caller's frame.
+// value, never a reference into the caller's frame. The interpreter's exit waits for such
+// calls (join_abandoned, registered with atexit by the module), so none runs on while the
+// process tears down.
 #pragma once
 
 #include <pybind11/pybind11.h>
@@ -15,8 +17,28 @@
 #include <optional>
 #include <thread>
 #include <type_traits>
+#include <vector>
 
 namespace hapto::python {
+
+// the threads of interrupted calls, still running; joined by join_abandoned()
+struct Abandoned {
+  std::mutex m;
+  std::vector<std::thread> threads;
+};
+inline Abandoned& abandoned() {
+  static Abandoned* a = new Abandoned;  // never destroyed: a call may end at any time
+  return *a;
+}
+inline void join_abandoned() {
+  std::vector<std::thread> ts;
+  {
+    const std::lock_guard<std::mutex> lock(abandoned().m);
+    ts.swap(abandoned().threads);
+  }
+  pybind11::gil_scoped_release nogil;
+  for (std::thread& t : ts) t.join();
+}
 
 template <typename F>
 std::invoke_result_t<F&> interruptible(F f) {
@@ -53,7 +75,10 @@ std::invoke_result_t<F&> interruptible(F f) {
     }
     if (done) break;
     if (PyErr_CheckSignals() != 0) {
-      worker.detach();  // it finishes on its own; sh keeps what it writes alive
+      {  // it finishes on its own (sh keeps what it writes alive); the exit joins it
+        const std::lock_guard<std::mutex> lock(abandoned().m);
+        abandoned().threads.push_back(std::move(worker));
+      }
       throw py::error_already_set();
     }
   }

@@ -1,6 +1,7 @@
 // module.cpp: the compiled part of the hapto package (python/hapto/__init__.py imports
 // it): one submodule per area, each defined in its own file.
 #include "bindings.hpp"
+#include "interruptible.hpp"
 
 namespace py = pybind11;
 
@@ -17,4 +18,6 @@ PYBIND11_MODULE(_hapto, m) {
   hp::init_passivity(passivity);
   hp::init_recording(m);
   hp::init_probe(m);
+  // the interpreter's exit waits for the calls Ctrl-C left running (interruptible.hpp)
+  py::module_::import("atexit").attr("register")(py::cpp_function(&hp::join_abandoned));
 }

@@ -79,4 +79,4 @@ def test_bad_input():
 
 def test_ctrl_c_stops_it_within_0_2_s():
     assert_ctrl_c_stops(
-        lambda: hapto.touch("icosphere:3", sphere_radius=0.05, ticks=10_000_000))
+        lambda: hapto.touch("icosphere:3", sphere_radius=0.05, ticks=2_000_000))
