@@ -176,15 +176,7 @@ DeviceFactory factory_for(const std::string& name) {
 EvalOutcome run_experiment(const std::string& which, const std::string& device,
                            const std::string& out_dir, bool quick) {
   const DeviceFactory make = factory_for(device);
-  EvalDef def;
-  if (quick) {
-    def.settle_s = 0.5;
-    def.compensated_s = 1.0;
-    def.average_last_s = 0.5;
-    def.ramp_n_per_s = 4.0;
-    def.tracking_period_s = 6.0;
-    def.identification_settle_s = 0.4;
-  }
+  const EvalDef def = quick ? quick_eval_def() : EvalDef{};
   EvalOutcome o;
   Json j;
   j.begin_object();

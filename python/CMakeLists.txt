@@ -28,7 +28,8 @@ pybind11_add_module(_hapto MODULE
   src/engine_module.cpp
   src/passivity_module.cpp
   src/recording_module.cpp
-  src/probe_module.cpp)
+  src/probe_module.cpp
+  src/eval_module.cpp)
 target_link_libraries(_hapto PRIVATE hapto::device hapto::engine hapto::lab hapto::view)
 hapto_warnings(_hapto)
 set(hapto_py_dir ${CMAKE_BINARY_DIR}/python/hapto)

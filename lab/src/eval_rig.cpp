@@ -30,6 +30,15 @@ class SimSensor final : public ForceSensor {
 
 }  // namespace
 
+EvalDef quick_eval_def() {
+  return EvalDef{.settle_s = 0.5,
+                 .compensated_s = 1.0,
+                 .average_last_s = 0.5,
+                 .ramp_n_per_s = 4.0,
+                 .tracking_period_s = 6.0,
+                 .identification_settle_s = 0.4};
+}
+
 std::unique_ptr<ForceSensor> builtin_force_sensor(device::Device& device) {
   if (auto* sim = dynamic_cast<device::SimDevice*>(&device))
     return std::make_unique<SimSensor>(*sim);

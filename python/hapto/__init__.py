@@ -14,12 +14,12 @@ ValueError, each naming the argument.
 
 import sys as _sys
 
-from ._hapto import Engine, InputError, device, passivity, read_recording, scene, touch
+from ._hapto import Engine, InputError, device, eval, passivity, read_recording, scene, touch
 
 # `import hapto.device` (and `from hapto.scene import check`) as for a package's modules
-for _m in (device, passivity, scene):
+for _m in (device, eval, passivity, scene):
     _sys.modules[__name__ + "." + _m.__name__.rsplit(".", 1)[-1]] = _m
 del _m
 
-__all__ = ["Engine", "InputError", "device", "passivity", "read_recording", "scene", "touch"]
+__all__ = ["Engine", "InputError", "device", "eval", "passivity", "read_recording", "scene", "touch"]
 __version__ = "@PROJECT_VERSION@"

@@ -23,6 +23,7 @@ void init_engine(py::module_& m);     // engine_module.cpp: hapto.Engine
 void init_passivity(py::module_& m);  // passivity_module.cpp: hapto.passivity
 void init_recording(py::module_& m);  // recording_module.cpp: hapto.read_recording
 void init_probe(py::module_& m);      // probe_module.cpp: hapto.touch
+void init_eval(py::module_& m);       // eval_module.cpp: hapto.eval
 
 // poses of 3 numbers: a (3,) or (N, 3) array-like of real numbers, as a C-contiguous
 // float64 (N, 3) array (a copy only when the input is not one already)

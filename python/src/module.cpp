@@ -18,6 +18,8 @@ PYBIND11_MODULE(_hapto, m) {
   hp::init_passivity(passivity);
   hp::init_recording(m);
   hp::init_probe(m);
+  py::module_ eval = m.def_submodule("eval", "the paper's experiments (section V)");
+  hp::init_eval(eval);
   // the interpreter's exit waits for the calls Ctrl-C left running (interruptible.hpp)
   py::module_::import("atexit").attr("register")(py::cpp_function(&hp::join_abandoned));
 }

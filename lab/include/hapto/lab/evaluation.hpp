@@ -70,6 +70,10 @@ struct EvalDef {
   int threads = 2;  // independent runs in parallel (simulated devices)
 };
 
+// the shorter phases and faster ramps of a smoke run (`hapto experiment ... --quick`,
+// hapto.eval.*(quick=True))
+EvalDef quick_eval_def();
+
 // --- gravity compensation (Figs. 10-11) ---
 struct GravityPoint {
   Eigen::Vector3d p = Eigen::Vector3d::Zero();
