@@ -1,12 +1,14 @@
 // engine_module.cpp: hapto.Engine: a scene on the dual-rate engine in virtual time, on a
-// simulated device (sim, sim:MODEL.yaml or ideal), without frames. run() and step() release
-// the GIL around chunks of ticks and look for Ctrl-C between them (KeyboardInterrupt within
+// simulated device (sim, sim:MODEL.yaml or ideal), frames on demand (frame()). run() and step()
+// release the GIL around chunks of ticks and look for Ctrl-C between them (KeyboardInterrupt within
 // a few milliseconds); the ticks run so far stay run, and the engine may go on.
 #include <pybind11/stl.h>
+#include <stdlib.h>  // mkdtemp
 
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <memory>
 
 #include "bindings.hpp"
@@ -16,6 +18,8 @@
 #include "hapto/engine/runtime/engine.hpp"
 #include "hapto/engine/runtime/run_health.hpp"
 #include "hapto/engine/scene/scene_device.hpp"
+#include "hapto/render/png_file.hpp"
+#include "hapto/view/scene_frames.hpp"
 #include "scene.hpp"
 
 namespace hapto::python {
@@ -79,7 +83,7 @@ class PyEngine {
                             "(sim, sim:MODEL.yaml or ideal)");
     }
     def_ = engine::engine_def_for(sm);
-    def_.frame_rate_hz = 0.0;  // no frames (Engine.frame is not there yet)
+    def_.frame_rate_hz = 0.0;  // no frames while it runs (frame() renders one on demand)
     if (spec.kind == device::DeviceKind::ideal) {
       device_ = engine::open_scene_ideal_device(sm, device::IdealDeviceDef{});
     } else {
@@ -151,6 +155,65 @@ class PyEngine {
     for (std::size_t i = 0; i < trace_.contact.size(); ++i) c.mutable_data()[i] = trace_.contact[i];
     d["contact"] = c;
     return d;
+  }
+
+  // the scene as it is now, rendered off screen by the frame sink `hapto capture` uses
+  // (view::SceneFrames: EGL, surfaceless when headless) into a scratch folder, its PNG read
+  // back; camera: an index into the scene's cameras or a camera's name
+  py::array_t<std::uint8_t> frame(py::handle camera, int width, int height) const {
+    const engine::SceneModel& sm = scene_->model;
+    char tmpl[] = "/tmp/hapto-frame-XXXXXX";
+    if (!mkdtemp(tmpl)) throw std::runtime_error("Engine.frame: cannot make a scratch folder");
+    const std::string dir = tmpl;
+    struct Remove {
+      std::string dir;
+      ~Remove() {
+        std::error_code ec;
+        std::filesystem::remove_all(dir, ec);
+      }
+    } remove{dir};
+    view::SceneFramesDef fd;
+    fd.folder = dir;
+    fd.width = width;
+    fd.height = height;
+    view::SceneFrames sink(sm, fd);
+    const std::vector<render::CameraDef>& cams = sink.model()->cameras();
+    if (py::isinstance<py::str>(camera)) {
+      const std::string name = py::cast<std::string>(camera);
+      std::string names;
+      int found = -1;
+      for (std::size_t i = 0; i < cams.size(); ++i) {
+        if (cams[i].name == name) found = static_cast<int>(i);
+        names += (i > 0 ? ", '" : "'") + cams[i].name + "'";
+      }
+      if (found < 0)
+        throw py::value_error("Engine.frame: camera: the scene has no camera '" + name +
+                              "' (it has " + names + ")");
+      sink.set_camera(found);
+    } else if (!camera.is_none()) {
+      sink.set_camera(static_cast<int>(integer_arg(camera, "Engine.frame", "camera", 0,
+                                                   static_cast<long long>(cams.size()) - 1)));
+    }
+    engine::FrameInput in;
+    in.t = engine_->haptic().state().t;
+    in.haptic = engine_->haptic().state();
+    engine::BodyPoses poses;
+    if (const engine::PhysicsWorld* physics = engine_->physics()) {
+      physics->write_poses(poses);
+      in.poses = &poses;
+      in.physics = physics;
+    }
+    image::Image img;
+    {
+      py::gil_scoped_release nogil;
+      sink.frame(in);
+      sink.finish();
+      if (!sink.error()) img = image::read_png(dir + "/frame_000000.png");
+    }
+    if (sink.error()) throw std::runtime_error("Engine.frame: " + *sink.error());
+    py::array_t<std::uint8_t> a(std::vector<py::ssize_t>{img.height, img.width, 3});
+    std::copy(img.rgb.begin(), img.rgb.end(), a.mutable_data());
+    return a;
   }
 
   // the keys of `hapto run --json` (cli/run_command.cpp), in its order, over the same
@@ -238,6 +301,16 @@ void init_engine(py::module_& m) {
       .def("state", &PyEngine::state, "the newest haptic state, a dict of numbers and arrays")
       .def("trace", &PyEngine::trace,
            "every tick since the start: t (N,), tool, tool_v, proxy, force, tau (N, 3), contact")
+      .def(
+          "frame",
+          [](const PyEngine& e, py::handle camera, py::handle width, py::handle height) {
+            return e.frame(
+                camera, static_cast<int>(integer_arg(width, "Engine.frame", "width", 16, 7680)),
+                static_cast<int>(integer_arg(height, "Engine.frame", "height", 16, 4320)));
+          },
+          py::arg("camera") = py::none(), py::arg("width") = 640, py::arg("height") = 480,
+          "the scene now, rendered off screen as `hapto capture` renders it: an (height, "
+          "width, 3) uint8 array; camera: the scene's camera by index or name (None: the first)")
       .def("summary", &PyEngine::summary, "the keys of `hapto run --json`");
 }
 
