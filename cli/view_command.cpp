@@ -4,14 +4,20 @@
 // window is drawn on this (the main) thread from what the physics/graphics thread hands the
 // frame sink. Closing the window, the quit key, --duration or SIGINT/SIGTERM/SIGHUP all end
 // the run the same way: Engine::stop() fades the force out, the recording is drained and
-// closed, and the summary is written. No display: the reason, exit status 2.
+// closed, and the summary is written. No display: the reason, exit status 2. A take (the
+// T key) records from the scene's start: the engine is stopped and a new one started
+// recording into OUT/take_NNN.haptorec, which replays bit for bit; T again ends it while
+// the run goes on.
 #include "cli/view_command.hpp"
 
+#include <algorithm>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "cli/args.hpp"
 #include "cli/json.hpp"
@@ -24,6 +30,7 @@
 #include "hapto/device/sim/ideal_device.hpp"
 #include "hapto/device/sim/pointer_device.hpp"
 #include "hapto/engine/haptics/recording.hpp"
+#include "hapto/engine/haptics/tick_stats.hpp"
 #include "hapto/engine/runtime/engine.hpp"
 #include "hapto/engine/scene/scene_device.hpp"
 #include "hapto/view/live_view.hpp"
@@ -92,6 +99,41 @@ std::unique_ptr<device::HapticDevice> open_view_device(const engine::SceneModel&
   return dev;
 }
 
+// what a view's run did over its engines (one, and one more per take)
+struct ViewTotals {
+  std::uint64_t ticks = 0, watchdog_events = 0, missed_deadlines = 0, physics_steps = 0;
+  std::unique_ptr<engine::DurationHistogram> compute =
+      std::make_unique<engine::DurationHistogram>();
+  long long states = 0, contact_states = 0, frames_drawn = 0;
+  int engines = 0;
+  double max_force_n = 0.0;
+  std::vector<std::string> recordings;
+  std::string recording_error;
+
+  // every state the physics thread sees (its trace sink)
+  void felt(const engine::HapticState& s) {
+    ++states;
+    if (s.in_contact) ++contact_states;
+    max_force_n = std::max(max_force_n, s.force_W.norm());
+  }
+  void shown(const view::LiveViewResult& r) { frames_drawn += r.frames_drawn; }
+  // an engine after its stop()
+  void ran(engine::Engine& e) {
+    const engine::LoopCounters& c = e.haptic().counters();
+    ticks += c.ticks;
+    watchdog_events += c.watchdog_events;
+    missed_deadlines += c.missed_deadlines;
+    physics_steps += e.counters().physics_steps;
+    compute->add(e.haptic().compute_time());
+    ++engines;
+    if (e.recorder()) recordings.push_back(e.recorder()->path());
+    if (!e.recording_error().empty()) recording_error = e.recording_error();
+  }
+  double contact_fraction() const {
+    return states > 0 ? static_cast<double>(contact_states) / static_cast<double>(states) : 0.0;
+  }
+};
+
 }  // namespace
 
 int run_view_command(const std::vector<std::string>& argv) {
@@ -101,7 +143,7 @@ int run_view_command(const std::vector<std::string>& argv) {
               "the scene's)"},
              {"--size", "WxH", "window size (default 960x720)"},
              {"--duration", "S", "close after S seconds (default: when the window is closed)"},
-             {"--out", "DIR", "screenshots and summary.json (default hapto-out/view)"},
+             {"--out", "DIR", "screenshots, takes and summary.json (default hapto-out/view)"},
              {"--record", "FILE", "record the run for replay (hapto replay)"},
              kForceFlag,
              {"--json", "", "print the summary as one JSON object on stdout"}},
@@ -112,7 +154,8 @@ int run_view_command(const std::vector<std::string>& argv) {
         "Mouse: left orbit, middle pan, wheel zoom; with --device pointer the right button\n"
         "drags the tool and the wheel (right button held) moves it in depth. Keys: R camera,\n"
         "P proxy, F force arrow, C contacts, W wireframe, H HUD, Space pause physics,\n"
-        "S screenshot, Q or Esc quit. Needs a display (DISPLAY or WAYLAND_DISPLAY).");
+        "S screenshot, T start/end a recorded take (DIR/take_NNN.haptorec, from the scene's\n"
+        "start), Q or Esc quit. Needs a display (DISPLAY or WAYLAND_DISPLAY).");
     return 0;
   }
   // no display: say why before anything is loaded
@@ -129,10 +172,11 @@ int run_view_command(const std::vector<std::string>& argv) {
   int width = 960, height = 720;
   if (args.has("--size")) args.frame_size(width, height);
   const double duration = args.number("--duration", 0.0, 0.0, 86400.0);
-  const std::string out = prepare_out_dir(args, "hapto-out/view",
-                                          {"screenshot_*.png", "screenshot_*.json", "summary.json"},
-                                          scene_inputs(scene, have_scene))
-                              .string();
+  const std::string out =
+      prepare_out_dir(args, "hapto-out/view",
+                      {"screenshot_*.png", "screenshot_*.json", "take_*.haptorec", "summary.json"},
+                      scene_inputs(scene, have_scene))
+          .string();
   if (args.has("--record")) {
     const std::string rec = args.text("--record");
     std::error_code ec;
@@ -157,41 +201,61 @@ int run_view_command(const std::vector<std::string>& argv) {
     return 2;
   }
 
-  // the engine on the wall clock, frames to the window
+  // the engine on the wall clock, frames to the window; each take (the T key) is a new
+  // engine from the scene's start, recorded (docs/view.md)
   engine::EngineDef def = engine::engine_def_for(scene);
   def.frame_rate_hz = 60.0;
   auto device = open_view_device(scene, spec, def.haptic);
   auto* pointer = dynamic_cast<device::PointerDevice*>(device.get());
-  engine::Engine engine(scene, *device, def);
-  if (args.has("--record")) {
-    try {
-      engine.record(args.text("--record"), scene_file, device_name);
-    } catch (const std::runtime_error& e) {
-      throw UsageError(std::string("--record: ") + e.what());
-    }
+  ViewTotals totals;
+  const auto start_engine = [&](const std::string& record_path) {
+    auto e = std::make_unique<engine::Engine>(scene, *device, def);
+    if (!record_path.empty()) e->record(record_path, scene_file, device_name);
+    e->set_frame_sink([&window](const engine::FrameInput& in) { window->frame(in); });
+    e->set_trace_sink([&totals](const engine::HapticState& s) { totals.felt(s); });
+    e->start();
+    return e;
+  };
+  std::unique_ptr<engine::Engine> engine;
+  try {
+    engine = start_engine(args.has("--record") ? args.text("--record") : std::string());
+  } catch (const std::runtime_error& e) {
+    throw UsageError(std::string("--record: ") + e.what());
   }
-  engine.set_frame_sink([&window](const engine::FrameInput& in) { window->frame(in); });
-  // what the run felt, from every state the physics thread sees (read after stop())
-  long long states = 0, contact_states = 0;
-  double max_force = 0.0;
-  engine.set_trace_sink([&](const engine::HapticState& s) {
-    ++states;
-    if (s.in_contact) ++contact_states;
-    max_force = std::max(max_force, s.force_W.norm());
-  });
 
   ViewSignals signals;
-  engine.start();
   const double t0 = monotonic_seconds();
-  const view::LiveViewResult shown = window->run(engine, pointer, [&] {
-    return g_view_signal != 0 || (duration > 0.0 && monotonic_seconds() - t0 >= duration);
-  });
-  engine.stop();  // the force fades out, the recording is drained
+  view::LiveViewResult shown;
+  for (int take = 1;; ++take) {
+    const view::LiveViewResult part = window->run(*engine, pointer, [&] {
+      return g_view_signal != 0 || (duration > 0.0 && monotonic_seconds() - t0 >= duration);
+    });
+    totals.shown(part);
+    shown = part;
+    if (part.end != "take key") break;
+    if (engine->recording_now()) {
+      engine->end_recording();  // the take ends; the run goes on
+      continue;
+    }
+    // a take starts from the scene's start: the engine stops (the force fades out) and a
+    // new one starts recording (the force fades in)
+    engine->stop();
+    totals.ran(*engine);
+    char name[32];
+    std::snprintf(name, sizeof name, "take_%03d.haptorec", take);
+    const std::string path = (std::filesystem::path(out) / name).string();
+    try {
+      engine = start_engine(path);
+    } catch (const std::runtime_error& e) {
+      std::fprintf(stderr, "hapto view: the take is not recorded: %s\n", e.what());
+      engine = start_engine("");
+    }
+  }
+  engine->stop();  // the force fades out, the recording is drained
+  totals.ran(*engine);
   const double ran = monotonic_seconds() - t0;
   window.reset();  // the window closes with its context
 
-  const engine::HapticLoop& loop = engine.haptic();
-  const engine::LoopCounters& c = loop.counters();
   const std::string end = g_view_signal != 0 ? "signal" : shown.end;
   Json j;
   j.begin_object();
@@ -200,25 +264,28 @@ int run_view_command(const std::vector<std::string>& argv) {
   j.value("mode", "realtime");
   j.value("duration_s", ran);
   j.value("ended_by", end);
-  j.value("haptic_rate_hz", ran > 0.0 ? static_cast<double>(c.ticks) / ran : 0.0);
-  j.value("ticks", static_cast<long long>(c.ticks));
-  j.value("tick_us_p50", 1e6 * loop.compute_time().quantile(0.5));
-  j.value("tick_us_p99", 1e6 * loop.compute_time().quantile(0.99));
-  j.value("watchdog_events", static_cast<long long>(c.watchdog_events));
-  j.value("missed_deadlines", static_cast<long long>(c.missed_deadlines));
-  j.value("contact", contact_states > 0);
-  j.value("contact_fraction",
-          states > 0 ? static_cast<double>(contact_states) / static_cast<double>(states) : 0.0);
-  j.value("max_force_n", max_force);
-  j.value("physics_steps", static_cast<long long>(engine.counters().physics_steps));
-  j.value("frames_drawn", shown.frames_drawn);
-  j.value("frame_rate_hz", shown.frame_rate_hz);
+  j.value("haptic_rate_hz", ran > 0.0 ? static_cast<double>(totals.ticks) / ran : 0.0);
+  j.value("ticks", static_cast<long long>(totals.ticks));
+  j.value("tick_us_p50", 1e6 * totals.compute->quantile(0.5));
+  j.value("tick_us_p99", 1e6 * totals.compute->quantile(0.99));
+  j.value("watchdog_events", static_cast<long long>(totals.watchdog_events));
+  j.value("missed_deadlines", static_cast<long long>(totals.missed_deadlines));
+  j.value("contact", totals.contact_states > 0);
+  j.value("contact_fraction", totals.contact_fraction());
+  j.value("max_force_n", totals.max_force_n);
+  j.value("physics_steps", static_cast<long long>(totals.physics_steps));
+  j.value("engines", totals.engines);
+  j.value("frames_drawn", totals.frames_drawn);
+  j.value("frame_rate_hz", ran > 0.0 ? static_cast<double>(totals.frames_drawn) / ran : 0.0);
   j.value("draw_ms_p50", shown.draw_ms_p50);
   j.value("renderer", shown.renderer);
   j.value("screenshots", shown.screenshots);
   if (!shown.last_screenshot.empty()) j.value("last_screenshot", shown.last_screenshot);
-  if (engine.recorder()) j.value("recording", engine.recorder()->path());
-  if (!engine.recording_error().empty()) j.value("recording_error", engine.recording_error());
+  if (!totals.recordings.empty()) j.value("recording", totals.recordings.front());
+  j.begin_array("recordings");
+  for (const std::string& r : totals.recordings) j.value(nullptr, r);
+  j.end_array();
+  if (!totals.recording_error.empty()) j.value("recording_error", totals.recording_error);
   j.value("out_dir", out);
   j.end_object();
   const std::string summary_error = write_summary_json(out, j.str());
@@ -227,17 +294,17 @@ int run_view_command(const std::vector<std::string>& argv) {
   } else {
     std::printf(
         "hapto view: %s on %s, %.2f s (%s): %llu ticks, tick p99 %.1f us, %llu watchdog "
-        "events; contact %s (%.0f %% of the time), max force %.2f N; %lld frames at %.1f fps "
-        "on %s -> %s\n",
+        "events; contact %s (%.0f %% of the time), max force %.2f N; %lld frames on %s; %zu "
+        "recordings -> %s\n",
         scene_file.c_str(), device_name.c_str(), ran, end.c_str(),
-        static_cast<unsigned long long>(c.ticks), 1e6 * loop.compute_time().quantile(0.99),
-        static_cast<unsigned long long>(c.watchdog_events), contact_states > 0 ? "yes" : "no",
-        states > 0 ? 100.0 * static_cast<double>(contact_states) / static_cast<double>(states)
-                   : 0.0,
-        max_force, shown.frames_drawn, shown.frame_rate_hz, shown.renderer.c_str(), out.c_str());
+        static_cast<unsigned long long>(totals.ticks), 1e6 * totals.compute->quantile(0.99),
+        static_cast<unsigned long long>(totals.watchdog_events),
+        totals.contact_states > 0 ? "yes" : "no", 100.0 * totals.contact_fraction(),
+        totals.max_force_n, totals.frames_drawn, shown.renderer.c_str(), totals.recordings.size(),
+        out.c_str());
   }
-  if (!engine.recording_error().empty()) {
-    std::fprintf(stderr, "hapto view: %s\n", engine.recording_error().c_str());
+  if (!totals.recording_error.empty()) {
+    std::fprintf(stderr, "hapto view: %s\n", totals.recording_error.c_str());
   }
   if (!summary_error.empty()) {
     std::fprintf(stderr, "hapto view: %s\n", summary_error.c_str());

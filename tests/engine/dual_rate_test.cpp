@@ -199,6 +199,33 @@ TEST(DualRate, RecordingReplaysBitForBitFromARealTimeRun) {
                               << r.max_torque_difference;
 }
 
+// a recording ended mid-run (the live view's takes): in place at once, it holds the ticks
+// up to the end and replays them bit for bit; the run goes on unrecorded
+TEST(DualRate, ARecordingEndedMidRunIsWholeAndReplaysBitForBit) {
+  const std::string path = std::string(HAPTO_BINARY_DIR) + "/dual_rate_ended.haptorec";
+  std::remove(path.c_str());
+  const SceneModel scene = scene_of(kBall, "{ gravity_m_s2: [0, 0, 0] }", kPush);
+  auto dev = device_for(scene);
+  Engine engine(scene, *dev, engine_def_for(scene));
+  engine.record(path, "test.yaml", "sim");
+  EXPECT_TRUE(engine.recording_now());
+  engine.run_for(0.6);  // the hand pushes the ball from 0.4 s
+  engine.end_recording();
+  engine.run_for(0.4);
+  EXPECT_FALSE(engine.recording_now());
+  EXPECT_TRUE(engine.recording_error().empty()) << engine.recording_error();
+  ASSERT_TRUE(is_recording_file(path));  // renamed into place while the engine runs on
+  const Recording rec = read_recording(path);
+  EXPECT_FALSE(rec.truncated);
+  // ticks up to the end (the pass that closed it ran one tick after the call), none after
+  EXPECT_GE(rec.ticks.size(), 600u);
+  EXPECT_LE(rec.ticks.size(), 601u);
+  EXPECT_EQ(engine.haptic().counters().ticks, 1000u);
+  const ReplayResult r = replay(scene, rec, engine_def_for(scene));
+  EXPECT_EQ(r.ticks, rec.ticks.size());
+  EXPECT_EQ(r.mismatches, 0u) << "first at tick " << r.first_mismatch;
+}
+
 TEST(DualRate, ARecordingCutShortStillReads) {
   const std::string path = std::string(HAPTO_BINARY_DIR) + "/dual_rate_cut.haptorec";
   const SceneModel scene = scene_of(kBall, "{ gravity_m_s2: [0, 0, 0] }", kPush);

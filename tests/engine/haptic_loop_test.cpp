@@ -9,8 +9,11 @@
 // up and balances the hand; forces fade in after start; every fault (compute over
 // budget, NaN joint angles, runaway speed, a failed read) gives zero torque and is
 // counted; the thread keeps its period in real time.
+#include <array>
 #include <cmath>
 #include <limits>
+#include <memory>
+#include <random>
 #include <thread>
 
 #include <gtest/gtest.h>
@@ -224,6 +227,28 @@ TEST(HapticLoop, ThreadKeepsItsPeriodInRealTime) {
   EXPECT_NEAR(loop.period().quantile(0.5), 1e-3, 0.3e-3);
   EXPECT_FALSE(loop.realtime().memory_lock.empty());
   EXPECT_TRUE(dev.last_sent().tau.isZero(0.0));  // stop leaves zero torque
+}
+
+// a histogram of several parts added up is the histogram of all of them: the same count,
+// quantiles, mean and max (seeded durations, 0.1 us .. 12 ms: the overflow bin too)
+TEST(DurationHistogram, PartsAddedUpEqualTheWhole) {
+  std::mt19937 rng(181226);
+  std::exponential_distribution<double> duration(1.0 / 80e-6);
+  // (400 kB each: on the heap)
+  auto parts = std::make_unique<std::array<DurationHistogram, 4>>();
+  auto& [whole, a, b, sum] = *parts;
+  for (int k = 0; k < 20000; ++k) {
+    const double d = k % 997 == 0 ? 12e-3 : duration(rng);
+    whole.record(d);
+    (k % 3 == 0 ? a : b).record(d);
+  }
+  sum.add(a);
+  sum.add(b);
+  EXPECT_EQ(sum.count(), whole.count());
+  for (double q : {0.01, 0.5, 0.9, 0.99, 0.999, 1.0}) EXPECT_EQ(sum.quantile(q), whole.quantile(q));
+  EXPECT_EQ(sum.max(), whole.max());
+  EXPECT_NEAR(sum.mean(), whole.mean(), 1e-12 * whole.mean());
+  EXPECT_NE(a.quantile(0.5), 0.0);
 }
 
 TEST(TripleBuffer, ReaderSeesOnlyNewerValuesAndTheLast) {

@@ -27,6 +27,7 @@
 #include <thread>
 #include <vector>
 
+#include "hapto/engine/haptics/recording.hpp"
 #include "hapto/engine/scene/scene_model.hpp"
 #include "hapto/render/camera.hpp"
 #include "hapto/render/egl_context.hpp"
@@ -137,49 +138,100 @@ TEST(View, WithoutADisplayItSaysWhyAndExits2) {
   EXPECT_NE(out.find("WAYLAND_DISPLAY"), std::string::npos) << out;
 }
 
-TEST(View, ThePointerTouchesTheOrganInARealWindow) {
-  Xvfb x;
-  ASSERT_TRUE(x.ok()) << "Xvfb did not start";
-  const std::string env = "DISPLAY=" + x.name() + " ";
-  const fs::path dir = fs::path(HAPTO_BINARY_DIR) / "test-out" / "view_window";
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  const std::string scene_file = std::string(HAPTO_SOURCE_DIR) + "/scenes/default.yaml";
-  setenv("DISPLAY", x.name().c_str(), 1);
-  const std::string log = (dir / "hapto.log").string();
-  const pid_t hapto = spawn({kHapto, "view", scene_file, "--device", "pointer", "--size", "640x480",
-                             "--out", (dir / "out").string(), "--json"},
-                            log);
-  // its window
-  const std::string wid_text =
-      shell(env + "timeout 30 xdotool search --sync --name 'hapto view' 2>&1");
-  const unsigned long wid = std::strtoul(wid_text.c_str(), nullptr, 10);
-  ASSERT_NE(wid, 0u) << wid_text;
+// `hapto view scenes/default.yaml --device pointer` in the Xvfb display, writing into
+// dir/out, and its window
+struct ViewProcess {
+  std::string display;  // ":N"
+  std::string env;      // "DISPLAY=:N " for the xdotool commands
+  fs::path dir;
+  std::string log;
+  pid_t pid = -1;
+  unsigned long wid = 0;
+  int screenshots = 0;  // taken so far (the view numbers them)
+};
+const std::string kDefaultScene = std::string(HAPTO_SOURCE_DIR) + "/scenes/default.yaml";
 
-  // the organ's top under the pointer, seen from the scene's camera (the view starts there)
-  const hapto::engine::SceneModel scene = hapto::engine::load_scene(scene_file);
+ViewProcess open_view(const Xvfb& x, const std::string& name) {
+  ViewProcess v;
+  v.display = x.name();
+  v.env = "DISPLAY=" + x.name() + " ";
+  v.dir = fs::path(HAPTO_BINARY_DIR) / "test-out" / name;
+  fs::remove_all(v.dir);
+  fs::create_directories(v.dir);
+  setenv("DISPLAY", x.name().c_str(), 1);
+  v.log = (v.dir / "hapto.log").string();
+  v.pid = spawn({kHapto, "view", kDefaultScene, "--device", "pointer", "--size", "640x480", "--out",
+                 (v.dir / "out").string(), "--json"},
+                v.log);
+  // its window (the bound only catches a view that never opens one)
+  const std::string wid_text =
+      shell(v.env + "timeout 120 xdotool search --sync --name 'hapto view' 2>&1");
+  v.wid = std::strtoul(wid_text.c_str(), nullptr, 10);
+  return v;
+}
+
+// the right button held on the organ's top, seen from the scene's camera (the view starts
+// there), and the wheel pushing the tool in
+void drag_pointer_onto_the_organ(const ViewProcess& v) {
+  const hapto::engine::SceneModel scene = hapto::engine::load_scene(kDefaultScene);
   const hapto::render::RenderModelDef def = hapto::view::render_model_for(scene);
   const auto px = hapto::render::project_to_pixel(def.cameras.at(0), 640, 480, {0.0, 0.0, 0.02});
   ASSERT_TRUE(px.has_value());
-  const std::string w = std::to_string(wid);
-  shell(env + "xdotool mousemove --window " + w + " " + std::to_string(int(px->x())) + " " +
-        std::to_string(int(px->y())) + " mousedown 3 sleep 0.3 click --repeat 5 --delay 80 5");
+  shell(v.env + "xdotool mousemove --window " + std::to_string(v.wid) + " " +
+        std::to_string(int(px->x())) + " " + std::to_string(int(px->y())) +
+        " mousedown 3 sleep 0.3 click --repeat 5 --delay 80 5");
+}
 
-  // screenshots until one shows contact (the tool takes a moment to get there)
+// screenshots (the S key) until one shows contact with the whole force (faded in), or
+// 60 s; the last one's state, and its picture in *png
+nlohmann::json screenshot_until_contact(ViewProcess& v, fs::path* png) {
   nlohmann::json state;
-  fs::path png;
-  for (int k = 0; k < 20; ++k) {
+  const auto until = Clock::now() + std::chrono::seconds(60);
+  while (Clock::now() < until) {
     char name[64];
-    std::snprintf(name, sizeof name, "screenshot_%03d", k);
-    const fs::path json_file = dir / "out" / (std::string(name) + ".json");
-    shell(env + "xdotool key s");
+    std::snprintf(name, sizeof name, "screenshot_%03d", v.screenshots++);
+    const fs::path json_file = v.dir / "out" / (std::string(name) + ".json");
+    shell(v.env + "xdotool key s");
     // the picture, then its state: both written whole, so the state's file is the signal
-    ASSERT_TRUE(wait_for([&] { return fs::exists(json_file); }, 60.0)) << "no " << json_file;
+    if (!wait_for([&] { return fs::exists(json_file); }, 60.0)) {
+      ADD_FAILURE() << "no " << json_file;
+      return state;
+    }
     state = nlohmann::json::parse(std::ifstream(json_file));
-    png = dir / "out" / (std::string(name) + ".png");
-    if (state["in_contact"].get<bool>() && vec(state["force"]).norm() > 0.5) break;
+    *png = v.dir / "out" / (std::string(name) + ".png");
+    // in contact, pushing, and past the force's fade-in (the engine's start ramp)
+    if (state["in_contact"].get<bool>() && vec(state["force"]).norm() > 0.5 &&
+        state["force_scale"].get<double>() == 1.0)
+      break;
     std::this_thread::sleep_for(std::chrono::milliseconds(200));
   }
+  return state;
+}
+
+// closing the window (WM_DELETE_WINDOW): the exit status (-1: it did not end), its log
+int close_view(const ViewProcess& v, std::string* log_text) {
+  if (!hapto::test::x_close_window(v.display, v.wid)) return -1;
+  int status = -1;
+  if (!wait_for([&] { return waitpid(v.pid, &status, WNOHANG) == v.pid; }, 60.0)) return -1;
+  std::ifstream logf(v.log);
+  log_text->assign(std::istreambuf_iterator<char>(logf), std::istreambuf_iterator<char>());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+TEST(View, ThePointerTouchesTheOrganInARealWindow) {
+  Xvfb x;
+  ASSERT_TRUE(x.ok()) << "Xvfb did not start";
+  ViewProcess v = open_view(x, "view_window");
+  ASSERT_NE(v.wid, 0u) << "no window";
+  const fs::path dir = v.dir;
+  const std::string env = v.env;
+  drag_pointer_onto_the_organ(v);
+
+  // screenshots until one shows contact (the tool takes a moment to get there)
+  fs::path png;
+  const nlohmann::json state = screenshot_until_contact(v, &png);
+  const hapto::render::RenderModelDef def =
+      hapto::view::render_model_for(hapto::engine::load_scene(kDefaultScene));
   shell(env + "xdotool mouseup 3");
   ASSERT_TRUE(state["in_contact"].get<bool>()) << state.dump();
   const Eigen::Vector3d tool = vec(state["tool"]), proxy = vec(state["proxy"]),
@@ -262,14 +314,8 @@ TEST(View, ThePointerTouchesTheOrganInARealWindow) {
   }
 
   // closing the window ends the run: exit 0, the summary with contact
-  ASSERT_TRUE(hapto::test::x_close_window(x.name(), wid));
-  int status = -1;
-  ASSERT_TRUE(wait_for([&] { return waitpid(hapto, &status, WNOHANG) == hapto; }, 60.0))
-      << "hapto view did not end after its window was closed";
-  std::ifstream logf(log);
-  const std::string text((std::istreambuf_iterator<char>(logf)), std::istreambuf_iterator<char>());
-  ASSERT_TRUE(WIFEXITED(status));
-  EXPECT_EQ(WEXITSTATUS(status), 0) << text;
+  std::string text;
+  EXPECT_EQ(close_view(v, &text), 0) << text;
   const nlohmann::json summary = nlohmann::json::parse(std::ifstream(dir / "out" / "summary.json"));
   EXPECT_EQ(summary["ended_by"], "window closed");
   EXPECT_TRUE(summary["contact"].get<bool>()) << summary.dump();
@@ -279,6 +325,59 @@ TEST(View, ThePointerTouchesTheOrganInARealWindow) {
   EXPECT_TRUE(
       summary.contains("watchdog_events"));  // counted (a loaded machine may miss deadlines)
   EXPECT_NE(text.find("\"contact\""), std::string::npos) << text;  // the --json summary
+}
+
+// the first file in dir whose name starts with prefix, or an empty path
+fs::path file_starting(const fs::path& dir, const std::string& prefix) {
+  std::error_code ec;
+  for (const fs::directory_entry& e : fs::directory_iterator(dir, ec)) {
+    if (e.path().filename().string().rfind(prefix, 0) == 0) return e.path();
+  }
+  return {};
+}
+
+//   T (a take starts: a new engine from the scene's start, recording), the pointer onto
+//   the organ, T (the take ends, the run goes on), the window closed
+// Expected properties: while the take runs its recording is under a temporary name
+// (take_001.haptorec.XXXXXX); ended, it is in place, reads, holds the contact (ticks that
+// sent a force) and replays bit for bit (`hapto replay`, exit 0); the run ends with exit 0
+// and a summary of its two engines that lists the take.
+TEST(View, ATakeIsRecordedFromTheScenesStartAndReplaysBitForBit) {
+  Xvfb x;
+  ASSERT_TRUE(x.ok()) << "Xvfb did not start";
+  ViewProcess v = open_view(x, "view_take");
+  ASSERT_NE(v.wid, 0u) << "no window";
+  const fs::path out = v.dir / "out";
+  shell(v.env + "xdotool key t");
+  ASSERT_TRUE(wait_for([&] { return !file_starting(out, "take_001.haptorec.").empty(); }, 60.0))
+      << "no take under way in " << out;
+  drag_pointer_onto_the_organ(v);
+  fs::path png;
+  const nlohmann::json state = screenshot_until_contact(v, &png);
+  shell(v.env + "xdotool mouseup 3");
+  ASSERT_TRUE(state["in_contact"].get<bool>()) << state.dump();
+  shell(v.env + "xdotool key t");
+  const fs::path take = out / "take_001.haptorec";
+  ASSERT_TRUE(wait_for([&] { return fs::exists(take); }, 60.0)) << "the take did not end";
+
+  std::string text;
+  EXPECT_EQ(close_view(v, &text), 0) << text;
+  const nlohmann::json summary = nlohmann::json::parse(std::ifstream(out / "summary.json"));
+  EXPECT_EQ(summary["engines"].get<int>(), 2) << summary.dump();
+  ASSERT_EQ(summary["recordings"].size(), 1u) << summary.dump();
+  EXPECT_EQ(fs::path(summary["recordings"][0].get<std::string>()), take);
+
+  const hapto::engine::Recording rec = hapto::engine::read_recording(take.string());
+  EXPECT_FALSE(rec.truncated);
+  ASSERT_GT(rec.ticks.size(), 100u);
+  std::size_t pushing = 0;
+  for (const hapto::engine::TickRecord& t : rec.ticks) {
+    if (t.cartesian && t.tool_sent.f_D.norm() > 0.5) ++pushing;
+  }
+  EXPECT_GT(pushing, 10u) << "the contact is not in the take";
+  int status = -1;
+  const std::string replayed = shell(kHapto + " replay " + take.string() + " 2>&1", &status);
+  EXPECT_EQ(status, 0) << replayed;
 }
 
 }  // namespace

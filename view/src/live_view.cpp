@@ -169,7 +169,7 @@ struct LiveView::Impl {
   // the window thread's
   OrbitCamera cam, home;
   bool show_proxy = true, show_force = true, show_contacts = true, wireframe = false;
-  bool show_hud = true, quit = false, screenshot = false;
+  bool show_hud = true, quit = false, screenshot = false, take = false;
   bool left = false, middle = false, right = false;
   double cx = 0.0, cy = 0.0;
   Eigen::Vector3d anchor_W = Eigen::Vector3d::Zero();
@@ -235,6 +235,9 @@ struct LiveView::Impl {
         break;
       case GLFW_KEY_S:
         screenshot = true;
+        break;
+      case GLFW_KEY_T:
+        take = true;  // run() returns; its caller starts or ends the take
         break;
       case GLFW_KEY_Q:
       case GLFW_KEY_ESCAPE:
@@ -357,7 +360,8 @@ struct LiveView::Impl {
       << ", \"show_contacts\": " << (snap.show_contacts ? "true" : "false")
       << ", \"wireframe\": " << (snap.wireframe ? "true" : "false") << ",\n";
     j << "  \"in_contact\": " << (latest.haptic.in_contact ? "true" : "false")
-      << ", \"t\": " << latest.haptic.t << ",\n";
+      << ", \"t\": " << latest.haptic.t << ", \"force_scale\": " << latest.haptic.force_scale
+      << ",\n";
     j << "  \"hud\": "
       << (show_hud ? "[" + std::to_string(kHudX) + ", " + std::to_string(kHudY) + ", " +
                          std::to_string(kHudWidth) + ", " + std::to_string(kHudHeight) + "]"
@@ -453,6 +457,11 @@ LiveViewResult LiveView::run(engine::Engine& engine, device::PointerDevice* poin
       res.end = "quit key";
       break;
     }
+    if (m.take) {
+      m.take = false;
+      res.end = "take key";
+      break;
+    }
     if (stop()) {
       res.end = "stopped";
       break;
@@ -477,7 +486,7 @@ LiveViewResult LiveView::run(engine::Engine& engine, device::PointerDevice* poin
 
     if (now >= next_hud) {
       const double dt = now - hud_t;
-      if (dt > 0.0 && hud_t > t0) {
+      if (dt > 0.0 && hud_t > t0 && m.latest.haptic.tick >= hud_tick) {
         haptic_hz = static_cast<double>(m.latest.haptic.tick - hud_tick) / dt;
         physics_hz = static_cast<double>(engine.physics_steps_now() - hud_steps) / dt;
         fps = static_cast<double>(res.frames_drawn - hud_frames) / dt;
@@ -498,7 +507,9 @@ LiveViewResult LiveView::run(engine::Engine& engine, device::PointerDevice* poin
                     static_cast<unsigned long long>(m.latest.haptic.watchdog_events),
                     static_cast<unsigned long long>(m.latest.haptic.missed_deadlines));
       std::snprintf(l[5], sizeof l[5], "%s",
-                    pointer ? "right drag: the tool, wheel: depth" : "device: the scene's");
+                    engine.recording_now() ? "REC   (T ends the take)"
+                    : pointer              ? "right drag: the tool, wheel: depth"
+                                           : "device: the scene's");
       m.draw_hud_text({l[0], l[1], l[2], l[3], l[4], l[5]});
       compute.clear();
       next_hud = now + 0.25;

@@ -163,6 +163,7 @@ Recorder::Recorder(const std::string& path, const RecordingHeader& h) : path_(pa
   if (std::fwrite(head.data(), 1, head.size(), file_) != head.size() || std::fflush(file_) != 0) {
     error_ = path + ": writing the recording failed: " + std::strerror(errno);
   }
+  open_.store(true);
 }
 
 Recorder::~Recorder() { close(); }
@@ -200,6 +201,7 @@ bool Recorder::drain() noexcept {
 
 bool Recorder::close() noexcept {
   if (!file_) return error_.empty();
+  open_.store(false);
   bool ok = drain();
   if (ok && !temp_path_.empty()) ok = ::fsync(::fileno(file_)) == 0;  // durable, then renamed
   const bool closed = std::fclose(file_) == 0;

@@ -22,4 +22,12 @@ void DurationHistogram::reset() noexcept {
   max_ = sum_ = 0.0;
 }
 
+void DurationHistogram::add(const DurationHistogram& other) noexcept {
+  for (std::size_t b = 0; b < bins_.size(); ++b) bins_[b] += other.bins_[b];
+  count_ += other.count_;
+  overflow_ += other.overflow_;
+  if (other.max_ > max_) max_ = other.max_;
+  sum_ += other.sum_;
+}
+
 }  // namespace hapto::engine

@@ -72,10 +72,17 @@ void Engine::record(const std::string& path, const std::string& scene_file,
   h.physics = physics_ != nullptr;
   recorder_ = std::make_unique<Recorder>(path, h);
   loop_->set_recorder(recorder_.get());
+  recording_now_.store(true);
 }
 
 void Engine::drain_recording() noexcept {
   if (!recorder_ || !recording_error_.empty()) return;
+  if (end_recording_.exchange(false) && !recorder_->closed()) {
+    // the ticks and steps queued so far, then the file closed and renamed into place
+    if (!recorder_->close()) recording_error_ = recorder_->error();
+    recording_now_.store(false);
+    return;
+  }
   if (!recorder_->drain()) recording_error_ = recorder_->error();
 }
 
@@ -136,7 +143,7 @@ void Engine::run_for(double seconds) {
       physics_step();
     }
     maybe_frame(t_virtual_);
-    if ((k & 63) == 63) drain_recording();
+    if ((k & 63) == 63 || end_recording_.load(std::memory_order_relaxed)) drain_recording();
   }
   drain_recording();
 }

@@ -105,8 +105,13 @@ class Recorder {
   Recorder(const std::string& path, const RecordingHeader& header);
   ~Recorder();
 
-  void push_tick(const TickRecord& r) noexcept { ticks_.push(r); }
-  void push_step(const StepRecord& r) noexcept { steps_.push(r); }
+  // (after close() nothing more is queued: a run goes on unrecorded)
+  void push_tick(const TickRecord& r) noexcept {
+    if (open_.load(std::memory_order_relaxed)) ticks_.push(r);
+  }
+  void push_step(const StepRecord& r) noexcept {
+    if (open_.load(std::memory_order_relaxed)) steps_.push(r);
+  }
   // write what is queued; false (and error() says why) when the disk refuses
   bool drain() noexcept;
   // drain, close and rename into place; false on a write error (what was written then
@@ -115,6 +120,8 @@ class Recorder {
   const std::string& error() const noexcept { return error_; }
   std::uint64_t dropped() const noexcept { return ticks_.dropped() + steps_.dropped(); }
   const std::string& path() const noexcept { return path_; }
+  // closed (or never opened): the file is whole and in place, unless error() says otherwise
+  bool closed() const noexcept { return !open_.load(); }
 
  private:
   std::string path_;
@@ -123,6 +130,7 @@ class Recorder {
   RecordRing<TickRecord> ticks_;
   RecordRing<StepRecord> steps_;
   std::string error_;
+  std::atomic<bool> open_{false};
 };
 
 // read a recording; InputError naming the file, the field and what is wrong

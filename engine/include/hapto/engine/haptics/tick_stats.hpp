@@ -32,6 +32,8 @@ class DurationHistogram {
   double mean() const noexcept { return count_ ? sum_ / static_cast<double>(count_) : 0.0; }
   std::uint64_t count() const noexcept { return count_; }
   void reset() noexcept;
+  // other's durations added to these (one run's histogram over several engines)
+  void add(const DurationHistogram& other) noexcept;
 
  private:
   std::array<std::uint32_t, kBins> bins_{};

@@ -89,6 +89,10 @@ class Engine {
   const EngineCounters& counters() const noexcept { return counters_; }
   std::uint64_t physics_steps_now() const noexcept { return steps_now_.load(); }
   const DurationHistogram& physics_step_time() const noexcept { return *step_time_; }
+  // end the recording while the run goes on (any thread): the physics thread (or run_for)
+  // closes the file at its next pass, whole and in place; recording_now() is false after
+  void end_recording() noexcept { end_recording_.store(true); }
+  bool recording_now() const noexcept { return recording_now_.load(); }
   Recorder* recorder() noexcept { return recorder_.get(); }
   // the recording could not be written (disk full...): the run went on without it
   const std::string& recording_error() const noexcept { return recording_error_; }
@@ -138,6 +142,8 @@ class Engine {
   std::atomic<bool> stop_physics_{false};
   std::atomic<double> stall_s_{0.0};
   std::atomic<bool> stalled_{false};
+  std::atomic<bool> end_recording_{false};
+  std::atomic<bool> recording_now_{false};
   std::atomic<bool> physics_paused_{false};
   std::atomic<std::uint64_t> steps_now_{0};
 };
