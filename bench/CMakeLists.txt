@@ -4,7 +4,7 @@ target_link_libraries(bench_device PRIVATE hapto::device benchmark::benchmark)
 hapto_warnings(bench_device)
 
 # benchmarks of other modules, one CMake include each
-set(bench_modules render engine mesh_import passivity dual_rate)
+set(bench_modules render engine mesh_import passivity dual_rate soft)
 if(HAPTO_WITH_SERIAL)
   list(APPEND bench_modules sim)
 endif()

@@ -18,6 +18,7 @@ hapto_library(engine
   src/geometry/shapes.cpp
   src/geometry/triangle_mesh.cpp
   src/geometry/world_broadphase.cpp
+  src/soft/constrained_pcg.cpp
   src/soft/corotational_fem.cpp
   src/soft/soft_body.cpp
   src/soft/soft_material.cpp

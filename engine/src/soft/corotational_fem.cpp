@@ -58,6 +58,51 @@ Eigen::Matrix3d polar_rotation_svd(const Eigen::Matrix3d& f) {
   return u * v.transpose();
 }
 
+// K = sum R K0 R^T into values, N nodes per element at compile time (the loops unroll and
+// the blocks stay in registers). Block (b, a) is the transpose of block (a, b) (K0 is
+// symmetric), so only a <= b is computed
+template <int N>
+void assemble_rotated(const std::vector<Eigen::MatrixXd>& k0,
+                      const std::vector<Eigen::Matrix3d>& rotation, const Eigen::Index* offsets,
+                      double* values) noexcept {
+  using ElementMatrix = Eigen::Matrix<double, 3 * N, 3 * N>;
+  for (std::size_t e = 0; e < k0.size(); ++e) {
+    const Eigen::Map<const ElementMatrix> k(k0[e].data());
+    const Eigen::Matrix3d& r = rotation[e];
+    const Eigen::Index* offset = offsets + e * static_cast<std::size_t>(3 * N * N);
+    for (int b = 0; b < N; ++b)
+      for (int a = 0; a <= b; ++a) {
+        const Eigen::Matrix3d block = r * k.template block<3, 3>(3 * a, 3 * b) * r.transpose();
+        const Eigen::Index* ab = offset + (a * N + b) * 3;
+        for (int c = 0; c < 3; ++c)
+          for (int row = 0; row < 3; ++row) values[ab[c] + row] += block(row, c);
+        if (a == b) continue;
+        const Eigen::Index* ba = offset + (b * N + a) * 3;
+        for (int c = 0; c < 3; ++c)
+          for (int row = 0; row < 3; ++row) values[ba[c] + row] += block(c, row);
+      }
+  }
+}
+
+// f -= sum R K0 (R^T x - X), N nodes per element at compile time
+template <int N>
+void add_rotated_force(const TetMesh& mesh, const std::vector<Eigen::MatrixXd>& k0,
+                       const std::vector<Eigen::Matrix3d>& rotation, const Eigen::VectorXd& rest,
+                       const Eigen::VectorXd& x, Eigen::VectorXd& f) noexcept {
+  using ElementMatrix = Eigen::Matrix<double, 3 * N, 3 * N>;
+  using ElementVector = Eigen::Matrix<double, 3 * N, 1>;
+  ElementVector local, force;
+  for (std::size_t e = 0; e < k0.size(); ++e) {
+    const auto el = mesh.element(e);
+    const Eigen::Matrix3d& r = rotation[e];
+    for (int a = 0; a < N; ++a)
+      local.template segment<3>(3 * a) =
+          r.transpose() * x.segment<3>(3 * el[a]) - rest.segment<3>(3 * el[a]);
+    force.noalias() = Eigen::Map<const ElementMatrix>(k0[e].data()) * local;
+    for (int a = 0; a < N; ++a) f.segment<3>(3 * el[a]) -= r * force.template segment<3>(3 * a);
+  }
+}
+
 }  // namespace
 
 CorotationalFem::CorotationalFem(TetMesh mesh, const std::vector<SoftMaterialDef>& materials)
@@ -167,16 +212,10 @@ void CorotationalFem::update_rotations(const Eigen::VectorXd& x) noexcept {
 
 void CorotationalFem::add_elastic_force(const Eigen::VectorXd& x,
                                         Eigen::VectorXd& f) const noexcept {
-  const int n = mesh_.nodes_per_element();
-  Eigen::VectorXd local(3 * n), force(3 * n);
-  for (std::size_t e = 0; e < mesh_.element_count(); ++e) {
-    const auto el = mesh_.element(e);
-    const Eigen::Matrix3d& r = rotation_[e];
-    for (int a = 0; a < n; ++a)
-      local.segment<3>(3 * a) =
-          r.transpose() * x.segment<3>(3 * el[a]) - rest_.segment<3>(3 * el[a]);
-    force.noalias() = k0_[e] * local;
-    for (int a = 0; a < n; ++a) f.segment<3>(3 * el[a]) -= r * force.segment<3>(3 * a);
+  if (mesh_.nodes_per_element() == TetMesh::kLinear) {
+    add_rotated_force<TetMesh::kLinear>(mesh_, k0_, rotation_, rest_, x, f);
+  } else {
+    add_rotated_force<TetMesh::kQuadratic>(mesh_, k0_, rotation_, rest_, x, f);
   }
 }
 
@@ -196,23 +235,12 @@ double CorotationalFem::elastic_energy(const Eigen::VectorXd& x) const noexcept 
 }
 
 void CorotationalFem::assemble_stiffness(SparseMatrixd& k) const noexcept {
-  const int n = mesh_.nodes_per_element();
   double* values = k.valuePtr();
   std::fill(values, values + k.nonZeros(), 0.0);
-  for (std::size_t e = 0; e < mesh_.element_count(); ++e) {
-    const Eigen::Matrix3d& r = rotation_[e];
-    const Eigen::MatrixXd& k0 = k0_[e];
-    const Eigen::Index* offset = block_offset_.data() + e * static_cast<std::size_t>(3 * n * n);
-    for (int b = 0; b < n; ++b)
-      for (int a = 0; a < n; ++a) {
-        const Eigen::Matrix3d block = r * k0.block<3, 3>(3 * a, 3 * b) * r.transpose();
-        const Eigen::Index* o = offset + (a * n + b) * 3;
-        for (int c = 0; c < 3; ++c) {
-          values[o[c]] += block(0, c);
-          values[o[c] + 1] += block(1, c);
-          values[o[c] + 2] += block(2, c);
-        }
-      }
+  if (mesh_.nodes_per_element() == TetMesh::kLinear) {
+    assemble_rotated<TetMesh::kLinear>(k0_, rotation_, block_offset_.data(), values);
+  } else {
+    assemble_rotated<TetMesh::kQuadratic>(k0_, rotation_, block_offset_.data(), values);
   }
 }
 

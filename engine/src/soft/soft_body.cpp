@@ -67,12 +67,20 @@ SoftBody::SoftBody(TetMesh mesh, const SoftBodyDef& def)
   k_ = fem_.pattern();
   a_ = fem_.pattern();
   fixed_.assign(static_cast<std::size_t>(n), false);
-  solver_.analyze(fem_.pattern());
-  solver_.set_constrained(fem_.pattern(), fixed_);
+  if (!(def_.pcg.tolerance > 0.0) || !std::isfinite(def_.pcg.tolerance))
+    throw InputError(def_.name, 0, 0, "pcg.tolerance", "must be finite and > 0");
+  if (def_.pcg.max_iterations < 1)
+    throw InputError(def_.name, 0, 0, "pcg.max_iterations", "must be at least 1");
+  v_next_ = Eigen::VectorXd::Zero(n);
+  pcg_.prepare(fem_.pattern());
+  constraints_changed();
 }
 
 void SoftBody::constraints_changed() {
-  solver_.set_constrained(fem_.pattern(), fixed_);
+  pcg_.set_constrained(fixed_);
+  // the factorization's analysis (a fill-reducing ordering) is made when first needed:
+  // the direct solver's first step, or a PCG's first fallback
+  if (factorization_analysed_) solver_.set_constrained(fem_.pattern(), fixed_);
   for (std::size_t i = 0; i < fixed_.size(); ++i)
     if (fixed_[i]) v_[static_cast<Eigen::Index>(i)] = 0.0;
 }
@@ -139,6 +147,28 @@ void SoftBody::fault(SoftFault why, const Eigen::VectorXd& x0) noexcept {
   last_fault_ = why;
 }
 
+bool SoftBody::solve_step() noexcept {
+  last_pcg_iterations_ = 0;
+  if (def_.solver == SoftSolver::pcg) {
+    v_next_ = v_;  // the last velocity: the start of the iteration
+    const PcgResult r = pcg_.solve(a_, rhs_, v_next_, def_.pcg);
+    last_pcg_iterations_ = r.iterations;
+    if (r.converged) return true;
+    ++pcg_fallbacks_;
+  }
+  try {
+    if (!factorization_analysed_) {
+      // (the analysis allocates: once, on the first step that needs it)
+      solver_.analyze(fem_.pattern());
+      solver_.set_constrained(fem_.pattern(), fixed_);
+      factorization_analysed_ = true;
+    }
+    return solver_.solve(a_, rhs_, nullptr, v_next_);
+  } catch (...) {
+    return false;  // out of memory: the step fails, the body is frozen
+  }
+}
+
 void SoftBody::step(double dt_s) noexcept {
   if (frozen_) return;
   const auto t0 = std::chrono::steady_clock::now();
@@ -165,7 +195,7 @@ void SoftBody::step(double dt_s) noexcept {
   last_assembly_ms_ = ms_since(t0);
   const auto t1 = std::chrono::steady_clock::now();
   if (!rhs_.allFinite()) return fault(SoftFault::non_finite, x0);
-  if (!solver_.solve(a_, rhs_, nullptr, v_next_)) return fault(SoftFault::solve_failed, x0);
+  if (!solve_step()) return fault(SoftFault::solve_failed, x0);
   last_solve_ms_ = ms_since(t1);
   x_ = x0 + h * v_next_;
   v_ = v_next_;

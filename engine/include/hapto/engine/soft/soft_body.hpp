@@ -9,7 +9,11 @@
 //   ((1 + h alpha) M + (h^2 + h beta) K) v1 = M v0 + h (f_elastic(x0) + f_ext + M g)
 //   x1 = x0 + h v1
 // with the fixed nodes' rows and columns held at v = 0. The matrix has one pattern for the
-// body's life: analysed once, factorized each step (SimplicialLDLT).
+// body's life. It is solved by block-Jacobi preconditioned conjugate gradients started
+// from the last velocity (constrained_pcg.hpp; a few iterations at tissue moduli), or with
+// SoftSolver::direct by a sparse LDL^T analysed once and factorized each step; a PCG that
+// does not converge within its iterations falls back to the factorization for that step
+// (counted in pcg_fallbacks()).
 //
 // A step whose state goes non-finite, whose solve fails, whose fastest node exceeds
 // max_speed_m_s or whose energy exceeds the limit is undone: the body keeps its last good
@@ -23,11 +27,18 @@
 
 #include <Eigen/Core>
 
+#include "hapto/engine/soft/constrained_pcg.hpp"
 #include "hapto/engine/soft/corotational_fem.hpp"
 #include "hapto/engine/soft/soft_material.hpp"
 #include "hapto/engine/soft/tet_mesh.hpp"
 
 namespace hapto::engine {
+
+// how the step's linear system is solved
+enum class SoftSolver : std::uint8_t {
+  pcg,     // preconditioned conjugate gradients, warm-started (the default)
+  direct,  // sparse LDL^T factorization every step
+};
 
 struct SoftBodyDef {
   SoftMaterialDef material;
@@ -39,6 +50,8 @@ struct SoftBodyDef {
   // kinetic + elastic energy above this is a blow-up [J]; <= 0: 1/2 m max_speed^2
   double max_energy_j = 0.0;
   std::string name = "soft body";  // for errors
+  SoftSolver solver = SoftSolver::pcg;
+  PcgDef pcg;  // tolerance and iteration limit of SoftSolver::pcg
 };
 
 enum class SoftFault : std::uint8_t { none, bad_step, solve_failed, non_finite, too_fast, energy };
@@ -78,9 +91,12 @@ class SoftBody {
   SoftFault last_fault() const noexcept { return last_fault_; }
   std::uint64_t steps() const noexcept { return steps_; }
   double last_step_ms() const noexcept { return last_step_ms_; }
-  // time of the last step's parts [ms]: rotations + assembly, factorization + solve
+  // time of the last step's parts [ms]: rotations + assembly, the solve
   double last_assembly_ms() const noexcept { return last_assembly_ms_; }
   double last_solve_ms() const noexcept { return last_solve_ms_; }
+  // SoftSolver::pcg: the last step's iterations, and the steps it needed the factorization
+  int last_pcg_iterations() const noexcept { return last_pcg_iterations_; }
+  std::uint64_t pcg_fallbacks() const noexcept { return pcg_fallbacks_; }
 
   const CorotationalFem& fem() const noexcept { return fem_; }
   const TetMesh& mesh() const noexcept { return fem_.mesh(); }
@@ -88,18 +104,23 @@ class SoftBody {
  private:
   void fault(SoftFault why, const Eigen::VectorXd& x0) noexcept;
   void constraints_changed();
+  bool solve_step() noexcept;  // A v_next = rhs
 
   SoftBodyDef def_;
   CorotationalFem fem_;
   Eigen::VectorXd x_, v_, f_ext_, force_, rhs_, v_next_;
   SparseMatrixd k_, a_;
   ConstrainedSolver solver_;
+  ConstrainedPcg pcg_;
+  bool factorization_analysed_ = false;
   std::vector<bool> fixed_;
   double energy_limit_ = 0.0;
   bool frozen_ = false;
   std::uint64_t faults_ = 0, steps_ = 0;
   SoftFault last_fault_ = SoftFault::none;
   double last_step_ms_ = 0.0, last_assembly_ms_ = 0.0, last_solve_ms_ = 0.0;
+  int last_pcg_iterations_ = 0;
+  std::uint64_t pcg_fallbacks_ = 0;
 };
 
 }  // namespace hapto::engine

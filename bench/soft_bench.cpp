@@ -1,0 +1,95 @@
+// soft_bench.cpp: one implicit step of a soft body, by element count, solver and modulus.
+//
+// The body: a block of 5 mm Kuhn-split cells (6 linear tets each) fixed at its base, under
+// gravity, pressed on its top by a force that swings at 5 Hz (a palpating hand), stepped at
+// the 1 ms physics step: every timed step is a new solve, never a settled one. Its material
+// is tissue (E = 10 kPa, liver-like) or stiff (1 MPa), nu = 0.45, 1000 kg/m^3.
+// Counters: elements, nodes, the PCG's iterations per step, and the step's parts.
+// Goal (issue 15): one step of a 10,000-element body at or below 5 ms on one core.
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <vector>
+
+#include "hapto/engine/soft/soft_body.hpp"
+#include "hapto/engine/soft/tet_lattice.hpp"
+
+namespace {
+
+using hapto::engine::SoftBody;
+using hapto::engine::SoftBodyDef;
+using hapto::engine::SoftSolver;
+using hapto::engine::TetMesh;
+
+// cells along x, y, z for about 1k, 10k, 30k and 100k elements (6 per cell)
+constexpr int kCells[4][3] = {{12, 4, 4}, {20, 9, 9}, {30, 13, 13}, {44, 19, 20}};
+
+std::vector<double> lines(int cells, double spacing) {
+  std::vector<double> v(static_cast<std::size_t>(cells) + 1);
+  for (int i = 0; i <= cells; ++i) v[static_cast<std::size_t>(i)] = i * spacing;
+  return v;
+}
+
+void BM_SoftStep(benchmark::State& state) {
+  const int* cells = kCells[state.range(0)];
+  const auto solver = static_cast<SoftSolver>(state.range(1));
+  const double youngs = static_cast<double>(state.range(2));
+  constexpr double kSpacing = 0.005, kStep = 1e-3;
+  const TetMesh mesh = hapto::engine::make_grid_tets(
+      lines(cells[0], kSpacing), lines(cells[1], kSpacing), lines(cells[2], kSpacing));
+  SoftBodyDef def;
+  def.material.youngs_modulus_pa = youngs;
+  def.material.poisson_ratio = 0.45;
+  def.material.density_kg_m3 = 1000.0;
+  def.material.rayleigh_alpha_per_s = 1.0;
+  def.solver = solver;
+  SoftBody body(mesh, def);
+  body.fix_below_z(1e-9);
+  // the hand: the top nodes near the centre of the top face
+  const double top = cells[2] * kSpacing;
+  const Eigen::Vector3d centre(0.5 * cells[0] * kSpacing, 0.5 * cells[1] * kSpacing, top);
+  std::vector<std::size_t> pressed;
+  for (std::size_t i = 0; i < mesh.node_count(); ++i)
+    if ((mesh.nodes()[i] - centre).norm() < 2.5 * kSpacing) pressed.push_back(i);
+  long step = 0;
+  const auto press = [&] {
+    const double t = static_cast<double>(step++) * kStep;
+    const double f = -0.2 * (1.0 + std::sin(2.0 * 3.14159265358979 * 5.0 * t));
+    for (std::size_t i : pressed)
+      body.set_external_force(i, Eigen::Vector3d(0, 0, f / static_cast<double>(pressed.size())));
+  };
+  for (int k = 0; k < 20; ++k) {  // past the first steps (the factorization's analysis)
+    press();
+    body.step(kStep);
+  }
+  double iterations = 0.0, assembly = 0.0, solve = 0.0;
+  for (auto _ : state) {
+    press();
+    body.step(kStep);
+    iterations += body.last_pcg_iterations();
+    assembly += body.last_assembly_ms();
+    solve += body.last_solve_ms();
+  }
+  if (body.frozen()) state.SkipWithError("the body froze");
+  const auto n = static_cast<double>(state.iterations());
+  state.counters["elements"] = static_cast<double>(mesh.element_count());
+  state.counters["nodes"] = static_cast<double>(mesh.node_count());
+  state.counters["pcg_iterations"] = iterations / n;
+  state.counters["assembly_ms"] = assembly / n;
+  state.counters["solve_ms"] = solve / n;
+  state.counters["fallbacks"] = static_cast<double>(body.pcg_fallbacks());
+}
+
+// (size index, solver, E [Pa]); the factorization only up to 30k elements (100k: minutes)
+void soft_step_args(benchmark::internal::Benchmark* b) {
+  for (int size = 0; size < 4; ++size)
+    for (int youngs : {10000, 1000000}) {
+      b->Args({size, static_cast<int>(SoftSolver::pcg), youngs});
+      if (size < 3) b->Args({size, static_cast<int>(SoftSolver::direct), youngs});
+    }
+}
+BENCHMARK(BM_SoftStep)->Apply(soft_step_args)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
