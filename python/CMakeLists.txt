@@ -29,7 +29,8 @@ pybind11_add_module(_hapto MODULE
   src/passivity_module.cpp
   src/recording_module.cpp
   src/probe_module.cpp
-  src/eval_module.cpp)
+  src/eval_module.cpp
+  src/py_device.cpp)
 target_link_libraries(_hapto PRIVATE hapto::device hapto::engine hapto::lab hapto::view)
 hapto_warnings(_hapto)
 set(hapto_py_dir ${CMAKE_BINARY_DIR}/python/hapto)

@@ -20,6 +20,7 @@
 #include "hapto/engine/scene/scene_device.hpp"
 #include "hapto/render/png_file.hpp"
 #include "hapto/view/scene_frames.hpp"
+#include "py_device.hpp"
 #include "scene.hpp"
 
 namespace hapto::python {
@@ -91,9 +92,31 @@ class PyEngine {
           engine::open_scene_sim_device(sm, device::device_model_of(spec), true),
           engine::kinematic_def_of(def_.haptic));
     }
-    engine_ = std::make_unique<engine::Engine>(sm, *device_, def_);
+    start();
+  }
+
+  // a device written in Python (py_device.hpp)
+  PyEngine(std::shared_ptr<Scene> scene, py::object device)
+      : scene_(std::move(scene)), device_name_("python") {
+    def_ = engine::engine_def_for(scene_->model);
+    def_.frame_rate_hz = 0.0;
+    auto d = std::make_unique<PyDevice>(std::move(device), def_.haptic.rate_hz);
+    py_device_ = d.get();
+    device_ = std::move(d);
+    start();
+  }
+
+  void start() {
+    engine_ = std::make_unique<engine::Engine>(scene_->model, *device_, def_);
     engine_->set_trace_sink([this](const engine::HapticState& s) { trace_.add(s); });
   }
+
+  // the Python device's last error and how many calls failed (None, 0 for another device)
+  py::object device_error() const {
+    return py_device_ && !py_device_->error().empty() ? py::object(py::str(py_device_->error()))
+                                                      : py::object(py::none());
+  }
+  long long device_errors() const { return py_device_ ? py_device_->errors() : 0; }
 
   double rate() const { return def_.haptic.rate_hz; }
   long long ticks() const { return ticks_.load(); }
@@ -115,6 +138,11 @@ class PyEngine {
       }
       n -= chunk;
       ticks_ += chunk;
+      if (py_device_ && py_device_->take_interrupt()) {  // Ctrl-C inside the device's code
+        interrupted_ = true;
+        PyErr_SetNone(PyExc_KeyboardInterrupt);
+        throw py::error_already_set();
+      }
       if (PyErr_CheckSignals() != 0) {
         interrupted_ = true;
         throw py::error_already_set();
@@ -259,6 +287,7 @@ class PyEngine {
   std::string device_name_;
   engine::EngineDef def_;
   std::unique_ptr<device::HapticDevice> device_;
+  PyDevice* py_device_ = nullptr;  // device_, when it is written in Python
   std::unique_ptr<engine::Engine> engine_;
   Trace trace_;
   std::atomic<long long> ticks_{0};
@@ -275,13 +304,19 @@ void init_engine(py::module_& m) {
              std::shared_ptr<Scene> s = py::isinstance<Scene>(scene)
                                             ? py::cast<std::shared_ptr<Scene>>(scene)
                                             : load_scene(text_arg(scene, "Engine", "scene"));
+             if (!device.is_none() && !py::isinstance<py::str>(device) &&
+                 !py::hasattr(device, "__fspath__") &&
+                 (py::hasattr(device, "read") || py::hasattr(device, "write"))) {
+               return std::make_unique<PyEngine>(std::move(s), device);  // a Python device
+             }
              const std::string name =
                  device.is_none() ? s->model.def.device : text_arg(device, "Engine", "device");
              return std::make_unique<PyEngine>(std::move(s), name);
            }),
            py::arg("scene"), py::arg("device") = py::none(),
            "scene: a hapto.scene.Scene or a scene file; device: sim, sim:MODEL.yaml or ideal "
-           "(None: the scene's own)")
+           "(None: the scene's own), or an object with read() and write(force): a device "
+           "written in Python (virtual time only)")
       .def(
           "run",
           [](PyEngine& e, py::handle seconds) {
@@ -298,6 +333,10 @@ void init_engine(py::module_& m) {
       .def_property_readonly("ticks", &PyEngine::ticks,
                              "ticks run so far (readable from another thread during run())")
       .def_property_readonly("rate_hz", &PyEngine::rate, "the haptic rate [Hz]")
+      .def_property_readonly("device_error", &PyEngine::device_error,
+                             "a Python device's last error (None: none)")
+      .def_property_readonly("device_errors", &PyEngine::device_errors,
+                             "how many of a Python device's calls failed")
       .def("state", &PyEngine::state, "the newest haptic state, a dict of numbers and arrays")
       .def("trace", &PyEngine::trace,
            "every tick since the start: t (N,), tool, tool_v, proxy, force, tau (N, 3), contact")
