@@ -67,4 +67,18 @@ if(HAPTO_BUILD_TESTS AND NOT CMAKE_CXX_FLAGS MATCHES "-fsanitize")
     set_tests_properties(Python.${name} PROPERTIES TIMEOUT 600 ENVIRONMENT
       "PYTHONPATH=${CMAKE_BINARY_DIR}/python;HAPTO_BIN=$<TARGET_FILE:hapto>;HAPTO_SOURCE_DIR=${PROJECT_SOURCE_DIR};HAPTO_BINARY_DIR=${CMAKE_BINARY_DIR};HAPTO_PYTHON_INSTALL_DIR=${HAPTO_PYTHON_INSTALL_DIR};CMAKE_COMMAND=${CMAKE_COMMAND}")
   endforeach()
+  # examples/python/: each run as a test, which passes when it exits 0 and its PNGs are
+  # there and not empty (written afresh: the old ones are removed first)
+  set(hapto_py_env "PYTHONPATH=${CMAKE_BINARY_DIR}/python")
+  set(hapto_py_out ${CMAKE_BINARY_DIR}/examples/python)
+  add_test(NAME Example.Python.KDelayMap
+           COMMAND sh -c "rm -f \"$2\" && \"$0\" \"$1\" \"$2\" && test -s \"$2\""
+                   ${HAPTO_PYTHON} ${PROJECT_SOURCE_DIR}/examples/python/k_delay_map.py
+                   ${hapto_py_out}/k_delay_map.png)
+  add_test(NAME Example.Python.GravityFigs
+           COMMAND sh -c "rm -f \"$2\"/fig1[01]_*.png && \"$0\" \"$1\" \"$2\" --quick && test -s \"$2\"/fig10_gravity_response.png && test -s \"$2\"/fig11_gravity_error.png"
+                   ${HAPTO_PYTHON} ${PROJECT_SOURCE_DIR}/examples/python/gravity_figs.py
+                   ${hapto_py_out})
+  set_tests_properties(Example.Python.KDelayMap Example.Python.GravityFigs PROPERTIES
+                       TIMEOUT 600 ENVIRONMENT "${hapto_py_env}")
 endif()
