@@ -3,6 +3,8 @@
 // engine::read_recording as `hapto replay` (hapto.InputError with its message for a bad
 // file). The fields are those of engine::TickRecord and engine::StepRecord, by name.
 #include <cstring>
+#include <type_traits>
+#include <utility>
 
 #include "bindings.hpp"
 #include "hapto/engine/haptics/recording.hpp"
@@ -72,6 +74,19 @@ void fill3(const py::array& a, std::initializer_list<const char*> path, std::siz
   }
 }
 
+// the members of one part of each record (sample, sent, tool, tool_sent) into its fields
+template <typename S, typename M, typename Part>
+void members(const py::array& a, const char* part, std::size_t n, Part get,
+             std::initializer_list<std::pair<const char*, M S::*>> list) {
+  for (const auto& [key, member] : list) {
+    if constexpr (std::is_same_v<M, Eigen::Vector3d>) {
+      fill3(a, {part, key}, n, [&](std::size_t i) { return get(i).*member; });
+    } else {
+      fill<M>(a, {part, key}, n, [&](std::size_t i) { return get(i).*member; });
+    }
+  }
+}
+
 py::dict read(py::handle path_arg) {
   const std::string path = text_arg(path_arg, "read_recording", "path");
   engine::Recording r;
@@ -85,27 +100,36 @@ py::dict read(py::handle path_arg) {
   py::array ticks = np.attr("zeros")(n, tick_dtype(np));
   fill<std::uint64_t>(ticks, {"tick"}, n, [&](std::size_t i) { return t[i].tick; });
   fill<bool>(ticks, {"cartesian"}, n, [&](std::size_t i) { return t[i].cartesian; });
-  fill<double>(ticks, {"sample", "t"}, n, [&](std::size_t i) { return t[i].sample.t; });
-  fill<std::uint32_t>(ticks, {"sample", "sequence"}, n,
-                      [&](std::size_t i) { return t[i].sample.sequence; });
-  fill<std::uint32_t>(ticks, {"sample", "status"}, n,
-                      [&](std::size_t i) { return t[i].sample.status; });
-  fill3(ticks, {"sample", "alpha"}, n, [&](std::size_t i) { return t[i].sample.alpha; });
-  fill3(ticks, {"sample", "alpha_dot"}, n, [&](std::size_t i) { return t[i].sample.alpha_dot; });
-  fill3(ticks, {"sample", "wrist"}, n, [&](std::size_t i) { return t[i].sample.wrist; });
-  fill3(ticks, {"sample", "wrist_dot"}, n, [&](std::size_t i) { return t[i].sample.wrist_dot; });
-  fill<double>(ticks, {"sample", "gripper"}, n, [&](std::size_t i) { return t[i].sample.gripper; });
-  fill<double>(ticks, {"sample", "gripper_dot"}, n,
-               [&](std::size_t i) { return t[i].sample.gripper_dot; });
-  fill3(ticks, {"sent", "tau"}, n, [&](std::size_t i) { return t[i].sent.tau; });
-  fill<double>(ticks, {"sent", "gripper_tau"}, n,
-               [&](std::size_t i) { return t[i].sent.gripper_tau; });
-  fill<double>(ticks, {"tool", "t"}, n, [&](std::size_t i) { return t[i].tool.t; });
-  fill<std::uint32_t>(ticks, {"tool", "sequence"}, n,
-                      [&](std::size_t i) { return t[i].tool.sequence; });
-  fill<std::uint32_t>(ticks, {"tool", "status"}, n,
-                      [&](std::size_t i) { return t[i].tool.status; });
-  fill3(ticks, {"tool", "p_DT"}, n, [&](std::size_t i) { return t[i].tool.p_DT; });
+  // the samples and commands, member by member, in the dtype's nested fields
+  using JS = device::JointSample;
+  using JC = device::JointCommand;
+  using TS = device::ToolSample;
+  using TC = device::ToolCommand;
+  using V = Eigen::Vector3d;
+  const auto sample = [&](std::size_t i) -> const JS& { return t[i].sample; };
+  const auto sent = [&](std::size_t i) -> const JC& { return t[i].sent; };
+  const auto tool = [&](std::size_t i) -> const TS& { return t[i].tool; };
+  const auto tool_sent = [&](std::size_t i) -> const TC& { return t[i].tool_sent; };
+  members<JS, double>(
+      ticks, "sample", n, sample,
+      {{"t", &JS::t}, {"gripper", &JS::gripper}, {"gripper_dot", &JS::gripper_dot}});
+  members<JS, std::uint32_t>(ticks, "sample", n, sample,
+                             {{"sequence", &JS::sequence}, {"status", &JS::status}});
+  members<JS, V>(ticks, "sample", n, sample,
+                 {{"alpha", &JS::alpha},
+                  {"alpha_dot", &JS::alpha_dot},
+                  {"wrist", &JS::wrist},
+                  {"wrist_dot", &JS::wrist_dot}});
+  members<JC, V>(ticks, "sent", n, sent, {{"tau", &JC::tau}});
+  members<JC, double>(ticks, "sent", n, sent, {{"gripper_tau", &JC::gripper_tau}});
+  members<TS, double>(ticks, "tool", n, tool,
+                      {{"t", &TS::t},
+                       {"gripper_rad", &TS::gripper_rad},
+                       {"gripper_rate_rad_per_s", &TS::gripper_rate_rad_per_s}});
+  members<TS, std::uint32_t>(ticks, "tool", n, tool,
+                             {{"sequence", &TS::sequence}, {"status", &TS::status}});
+  members<TS, V>(ticks, "tool", n, tool,
+                 {{"p_DT", &TS::p_DT}, {"v_DT", &TS::v_DT}, {"w_DT", &TS::w_DT}});
   {
     py::array f = field(ticks, {"tool", "R_DT"});
     auto m = f.mutable_unchecked<double, 3>();
@@ -113,18 +137,10 @@ py::dict read(py::handle path_arg) {
       for (int a = 0; a < 3; ++a)
         for (int b = 0; b < 3; ++b) m(static_cast<py::ssize_t>(i), a, b) = t[i].tool.R_DT(a, b);
   }
-  fill3(ticks, {"tool", "v_DT"}, n, [&](std::size_t i) { return t[i].tool.v_DT; });
-  fill3(ticks, {"tool", "w_DT"}, n, [&](std::size_t i) { return t[i].tool.w_DT; });
-  fill<double>(ticks, {"tool", "gripper_rad"}, n,
-               [&](std::size_t i) { return t[i].tool.gripper_rad; });
-  fill<double>(ticks, {"tool", "gripper_rate_rad_per_s"}, n,
-               [&](std::size_t i) { return t[i].tool.gripper_rate_rad_per_s; });
-  fill3(ticks, {"tool_sent", "f_D"}, n, [&](std::size_t i) { return t[i].tool_sent.f_D; });
-  fill3(ticks, {"tool_sent", "tau_D"}, n, [&](std::size_t i) { return t[i].tool_sent.tau_D; });
-  fill<double>(ticks, {"tool_sent", "gripper_force_n"}, n,
-               [&](std::size_t i) { return t[i].tool_sent.gripper_force_n; });
-  fill<double>(ticks, {"tool_sent", "weight_hold"}, n,
-               [&](std::size_t i) { return t[i].tool_sent.weight_hold; });
+  members<TC, V>(ticks, "tool_sent", n, tool_sent, {{"f_D", &TC::f_D}, {"tau_D", &TC::tau_D}});
+  members<TC, double>(
+      ticks, "tool_sent", n, tool_sent,
+      {{"gripper_force_n", &TC::gripper_force_n}, {"weight_hold", &TC::weight_hold}});
   fill<std::uint64_t>(ticks, {"poses_step"}, n, [&](std::size_t i) { return t[i].poses_step; });
   fill<std::uint32_t>(ticks, {"flags"}, n, [&](std::size_t i) { return t[i].flags; });
 
