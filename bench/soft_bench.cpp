@@ -34,6 +34,7 @@ void BM_SoftStep(benchmark::State& state) {
   const int* cells = kCells[state.range(0)];
   const auto solver = static_cast<SoftSolver>(state.range(1));
   const double youngs = static_cast<double>(state.range(2));
+  const double tolerance = std::pow(10.0, -static_cast<double>(state.range(3)));
   constexpr double kSpacing = 0.005, kStep = 1e-3;
   const TetMesh mesh = hapto::engine::make_grid_tets(
       lines(cells[0], kSpacing), lines(cells[1], kSpacing), lines(cells[2], kSpacing));
@@ -43,6 +44,7 @@ void BM_SoftStep(benchmark::State& state) {
   def.material.density_kg_m3 = 1000.0;
   def.material.rayleigh_alpha_per_s = 1.0;
   def.solver = solver;
+  def.pcg.tolerance = tolerance;
   SoftBody body(mesh, def);
   body.fix_below_z(1e-9);
   // the hand: the top nodes near the centre of the top face
@@ -62,13 +64,14 @@ void BM_SoftStep(benchmark::State& state) {
     press();
     body.step(kStep);
   }
-  double iterations = 0.0, assembly = 0.0, solve = 0.0;
+  double iterations = 0.0, assembly = 0.0, solve = 0.0, rotation_iterations = 0.0;
   for (auto _ : state) {
     press();
     body.step(kStep);
     iterations += body.last_pcg_iterations();
     assembly += body.last_assembly_ms();
     solve += body.last_solve_ms();
+    rotation_iterations += body.fem().last_rotation_iterations();
   }
   if (body.frozen()) state.SkipWithError("the body froze");
   const auto n = static_cast<double>(state.iterations());
@@ -78,14 +81,18 @@ void BM_SoftStep(benchmark::State& state) {
   state.counters["assembly_ms"] = assembly / n;
   state.counters["solve_ms"] = solve / n;
   state.counters["fallbacks"] = static_cast<double>(body.pcg_fallbacks());
+  state.counters["rotation_iterations"] = rotation_iterations / n;
 }
 
-// (size index, solver, E [Pa]); the factorization only up to 30k elements (100k: minutes)
+// (size index, solver, E [Pa], -log10 of the PCG's tolerance); the factorization only up to
+// 10k elements (30k: seconds a step)
 void soft_step_args(benchmark::internal::Benchmark* b) {
   for (int size = 0; size < 4; ++size)
     for (int youngs : {10000, 1000000}) {
-      b->Args({size, static_cast<int>(SoftSolver::pcg), youngs});
-      if (size < 3) b->Args({size, static_cast<int>(SoftSolver::direct), youngs});
+      b->Args({size, static_cast<int>(SoftSolver::pcg), youngs, 6});
+      if (size == 1)
+        for (int t : {4, 8}) b->Args({size, static_cast<int>(SoftSolver::pcg), youngs, t});
+      if (size < 2) b->Args({size, static_cast<int>(SoftSolver::direct), youngs, 6});
     }
 }
 BENCHMARK(BM_SoftStep)->Apply(soft_step_args)->Unit(benchmark::kMillisecond);

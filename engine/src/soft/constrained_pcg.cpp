@@ -94,7 +94,9 @@ PcgResult ConstrainedPcg::solve(const SparseMatrixd& a, const Eigen::VectorXd& b
   p_ = z_;
   double rz = r_.dot(z_);
   while (r_norm > goal && out.iterations < def.max_iterations) {
-    q_.noalias() = a * p_;
+    // (A is symmetric: A^T p reads each stored column once and writes one entry, where
+    // A p would scatter into q)
+    q_.noalias() = a.transpose() * p_;
     q_.array() *= free_.array();
     const double pq = p_.dot(q_);
     if (!(pq > 0.0) || !std::isfinite(pq)) break;  // not positive definite, or not finite

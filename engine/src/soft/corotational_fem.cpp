@@ -185,26 +185,23 @@ void CorotationalFem::update_rotations(const Eigen::VectorXd& x) noexcept {
     for (int c = 0; c < 3; ++c) ds.col(c) = x.segment<3>(3 * el[c + 1]) - x0;
     const Eigen::Matrix3d f = ds * dm_inverse_[e];
     if (!f.allFinite()) continue;  // the caller's finiteness check catches it
-    // Mueller, Bender, Chentanez, Macklin 2016: rotate R by the torque of F's columns
-    Eigen::Quaterniond q(rotation_[e]);
+    // the polar rotation of F relative to the last one: G = R^T F is near a symmetric
+    // positive matrix, and Newton's iteration X <- (X + X^-T) / 2 takes it to its
+    // orthogonal factor quadratically (Higham 1986), two or three steps from a warm start
+    Eigen::Matrix3d g = rotation_[e].transpose() * f;
     bool settled = false;
-    for (int it = 0; it < 60; ++it) {
-      ++iterations;
-      const Eigen::Matrix3d r = q.toRotationMatrix();
-      const Eigen::Vector3d torque =
-          r.col(0).cross(f.col(0)) + r.col(1).cross(f.col(1)) + r.col(2).cross(f.col(2));
-      const double scale =
-          std::abs(r.col(0).dot(f.col(0)) + r.col(1).dot(f.col(1)) + r.col(2).dot(f.col(2)));
-      const Eigen::Vector3d omega = torque / (scale + 1e-300);
-      const double w = omega.norm();
-      if (w < 1e-15) {
-        settled = true;
-        break;
+    if (g.determinant() > 0.0) {
+      for (int it = 0; it < 30 && !settled; ++it) {
+        ++iterations;
+        const Eigen::Matrix3d next = 0.5 * (g + g.inverse().transpose());
+        // (a change of e leaves an error of about e^2 / 2: below 1e-12, g is orthogonal to
+        // rounding)
+        settled = (next - g).cwiseAbs().maxCoeff() <= 1e-12;
+        g = next;
       }
-      q = Eigen::Quaterniond(Eigen::AngleAxisd(w, omega / w)) * q;
-      q.normalize();
     }
-    rotation_[e] = settled ? q.toRotationMatrix() : polar_rotation_svd(f);
+    // an inverted element (det F <= 0) or no convergence: the SVD, reflection removed
+    rotation_[e] = settled ? Eigen::Matrix3d(rotation_[e] * g) : polar_rotation_svd(f);
   }
   last_iterations_ = static_cast<double>(iterations) /
                      static_cast<double>(std::max<std::size_t>(1, mesh_.element_count()));

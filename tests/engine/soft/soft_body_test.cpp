@@ -11,7 +11,6 @@
 //     body, counts one fault, leaves its last finite positions, and later steps do nothing;
 //   - a fixed node out of range, a bad material are refused naming the field.
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <random>
 
@@ -190,38 +189,6 @@ TEST(SoftBody, BadInputIsRefusedNamingTheField) {
   def = {};
   def.element_materials.resize(3);
   EXPECT_THROW(SoftBody(mesh, def), InputError);
-}
-
-}  // namespace
-}  // namespace hapto::engine
-
-namespace hapto::engine {
-namespace {
-
-// one implicit step's time against the element count (docs/soft.md):
-//   build/bin/soft_tests --gtest_also_run_disabled_tests --gtest_filter='*StepTiming*'
-TEST(SoftConvergence, DISABLED_StepTiming) {
-  std::printf("element  elements  nodes   step_ms  assembly_ms  solve_ms\n");
-  for (int per : {TetMesh::kLinear, TetMesh::kQuadratic})
-    for (int cells : {5, 10, 12, 15, 20}) {
-      if (per == TetMesh::kQuadratic && cells > 10) continue;
-      SoftBodyDef def;
-      SoftBody body(make_box_tets({0, 0, 0}, Eigen::Vector3d::Constant(0.1), 0.1 / cells, per),
-                    def);
-      body.fix_below_z(1e-9);
-      double best = 1e9, assembly = 0.0, solve = 0.0;
-      for (int i = 0; i < 5; ++i) {
-        body.step(0.001);
-        if (body.last_step_ms() < best) {
-          best = body.last_step_ms();
-          assembly = body.last_assembly_ms();
-          solve = body.last_solve_ms();
-        }
-      }
-      std::printf("%-7s  %8zu  %6zu  %8.2f  %11.2f  %8.2f\n", per == 4 ? "tet4" : "tet10",
-                  body.mesh().element_count(), body.mesh().node_count(), best, assembly, solve);
-      std::fflush(stdout);
-    }
 }
 
 }  // namespace

@@ -23,8 +23,8 @@
 namespace hapto::engine {
 
 struct PcgDef {
-  double tolerance = 1e-8;   // stop when |r| <= tolerance |b| (b's held entries zero)
-  int max_iterations = 400;  // then converged = false
+  double tolerance = 1e-6;    // stop when |r| <= tolerance |b| (b's held entries zero)
+  int max_iterations = 2000;  // then converged = false
 };
 
 struct PcgResult {

@@ -2,8 +2,8 @@
 //
 // Each element keeps its reference stiffness K0 (4-node: exact; 10-node: the 4-point rule,
 // exact for straight edges) and a rotation R, the rotation of the polar decomposition of
-// the deformation gradient of its corner tetrahedron (Mueller's iteration warm-started from
-// the last R; an SVD when that does not settle). Then
+// the deformation gradient of its corner tetrahedron (Newton's polar iteration on R_last^T F,
+// two or three steps from the last R; an SVD for an inverted element). Then
 //   f_e = -R K0 (R^T x_e - X_e),   K = sum_e R K0 R^T   (stiffness warping),
 // and for 4-node elements f is exactly -dE/dx of E = 1/2 sum (R^T x - X)^T K0 (R^T x - X).
 // K goes into one sparse matrix whose pattern is built once: assembling only adds values at
@@ -57,7 +57,7 @@ class CorotationalFem {
   const SoftMaterialDef& material(std::size_t e) const noexcept {
     return materials_[materials_.size() == 1 ? 0 : e];
   }
-  // the average Mueller iterations of the last update_rotations (performance)
+  // the average polar iterations per element of the last update_rotations (performance)
   double last_rotation_iterations() const noexcept { return last_iterations_; }
 
  private:
