@@ -312,7 +312,14 @@ TEST(SerialLink, ATorqueCommandMovesTheDeviceThatWay) {
 
 TEST(SerialLink, CorruptedFramesAreCountedAndNeverUsed) {
   Link link({"--corrupt-every", "20"});
-  ASSERT_TRUE(link.hold_until(400));
+  const Eigen::Vector3d ac = centre_alpha();
+  double most = 0.0;  // the error level's highest, read after every read
+  ASSERT_TRUE(link.every_ms(10.0, [&](int) {
+    link.dev.read(link.sample);
+    link.dev.write(hold(link.sample, ac));
+    most = std::max(most, link.dev.error_level());
+    return link.dev.last_state().time_us < 400000;
+  }));
   const SerialCounters& c = link.dev.counters();
   const std::uint32_t newest = link.log.frames.back().sequence;
   // every 20th frame is missing from the sequence and counted as a CRC error
@@ -323,8 +330,12 @@ TEST(SerialLink, CorruptedFramesAreCountedAndNeverUsed) {
     EXPECT_NE(f.sequence % 20, 0u);
     EXPECT_EQ(f.state.time_us, 1000u * f.sequence);  // no damaged payload got through
   }
-  // 5 % errors stay inside the error budget
-  EXPECT_NE(link.dev.link_state(), LinkState::fault);
+  // 5 % damaged frames stay inside the error budget: each is one error (the gap it leaves
+  // is the same fault), and 19 good frames leak 19/16 of it, so the level never passes 1
+  // whatever the host's reads batch together (a stall's own fault, stale_fault_s, is
+  // another rule: SerialLink.AStallGoesStale...)
+  EXPECT_GT(most, 0.0);
+  EXPECT_LE(most, 1.0 + 1e-12);
 }
 
 TEST(SerialLink, DroppedFramesAreCountedAsLost) {

@@ -146,9 +146,12 @@ void SerialDevice::enter_fault(double now) noexcept {
 }
 
 void SerialDevice::take_errors() noexcept {
-  // every rejected frame and every gap raises the error level and breaks the good run
+  // every rejected frame and every gap raises the error level and breaks the good run; a
+  // damaged state frame is both (the decoder refuses it, then the sequence shows its gap)
+  // and counts once: the larger of the two counts is charged
   const std::uint64_t now_seen =
-      decoder_.counters().errors() + tracker_.counters().gaps + foreign_frames_;
+      std::max<std::uint64_t>(decoder_.counters().errors(), tracker_.counters().gaps) +
+      foreign_frames_;
   if (now_seen > errors_seen_) {
     error_level_ += static_cast<double>(now_seen - errors_seen_);
     good_run_ = 0;

@@ -96,6 +96,8 @@ class SerialDevice final : public Device {
   // host monotonic clock [s] of the newest state frame and of the current fault
   double last_frame_time() const noexcept { return last_frame_s_; }
   double fault_time() const noexcept { return fault_s_; }
+  // the leaky error count (docs/protocol.md): the link faults when it reaches error_budget
+  double error_level() const noexcept { return error_level_; }
   // the file descriptor, for callers that poll() between ticks; -1 when closed
   int native_handle() const noexcept { return fd_; }
 
@@ -130,7 +132,7 @@ class SerialDevice final : public Device {
   protocol::SequenceTracker tracker_;
   std::array<std::uint8_t, 4096> rx_{};
   std::uint64_t foreign_frames_ = 0;  // valid frames that are not state frames
-  std::uint64_t errors_seen_ = 0;     // decoder errors + gaps + foreign already charged
+  std::uint64_t errors_seen_ = 0;     // max(decoder errors, gaps) + foreign already charged
   double error_level_ = 0.0;          // leaky error count
   int good_run_ = 0;                  // consecutive good frames
   bool fresh_ = false;                // a newest frame arrived in this read
