@@ -2,6 +2,7 @@ hapto_test(engine_tests hapto::engine
   proxy_test.cpp
   mesh_bvh_test.cpp
   haptic_loop_test.cpp
+  haptic_effects_test.cpp
   scene_test.cpp
   broadphase_test.cpp
   device_safety_test.cpp

@@ -150,6 +150,49 @@ TEST(HapticTick, AllocatesNothingInContact) {
   EXPECT_EQ(after - before, 0);
 }
 
+// every effect on: a mesh the hand presses and sways on (vibration, stick-slip, and a
+// magnet and viscosity it comes near and into), and a primitive with a magnet and
+// viscosity beside it: the effects' queries (closest points, the inside test) and their
+// state allocate nothing
+TEST(HapticTick, AllocatesNothingWithEveryEffect) {
+  REQUIRE_COUNTER();
+  const device::DeviceModel m = device::default_device_model();
+  device::SimDevice dev(m);
+  const Eigen::Vector3d c = m.workspace.centre;
+  press_hand(dev, c, 0.02);
+  HapticWorldDef def;
+  Material mat;
+  mat.effects.magnet = {0.01, 1.0};
+  mat.effects.viscosity.damping_n_s_per_m = 2.0;
+  mat.effects.vibration = {120.0, 0.3};
+  mat.effects.stick_slip = {400.0, 0.5};
+  def.meshes.push_back(
+      {std::make_shared<const MeshBvh>(make_icosphere(0.05, 4, c + Eigen::Vector3d(0, 0, -0.054))),
+       Eigen::Isometry3d::Identity(), mat});
+  PrimitiveDef ball;
+  ball.kind = ShapeKind::sphere;
+  ball.radius = 0.01;
+  ball.X_WS.translation() = c + Eigen::Vector3d(0.015, 0.0, 0.01);
+  ball.material.effects.magnet = {0.02, 1.0};
+  ball.material.effects.viscosity.damping_n_s_per_m = 1.0;
+  def.primitives.push_back(ball);
+  const HapticWorld world(std::move(def));
+  auto loop = std::make_unique<HapticLoop>(dev, world);
+  for (int k = 0; k < 500; ++k) {  // warm-up
+    loop->tick();
+    dev.advance(1e-3);
+  }
+  const long before = g_allocations.load();
+  int contact = 0;
+  for (int k = 0; k < 3000; ++k) {
+    loop->tick();
+    dev.advance(1e-3);
+    contact += loop->state().in_contact ? 1 : 0;
+  }
+  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_GT(contact, 1000);
+}
+
 // the proxy placed again (reset_proxy) while the hand is inside the mesh: the inside test,
 // the object turned off, and turned on again once the hand lifts out, allocate nothing
 TEST(HapticTick, AllocatesNothingFromInsideAMeshToOutside) {

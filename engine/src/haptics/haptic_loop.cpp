@@ -50,6 +50,12 @@ HapticLoop::HapticLoop(std::unique_ptr<device::KinematicDevice> owned, device::H
   pc_.def = def_.passivity;
   inside_.assign(static_cast<std::size_t>(world_.object_count()), 0);
   started_inside_ = inside_;
+  stick_slip_.assign(static_cast<std::size_t>(world_.object_count()), StickSlipState{});
+  for (int i = 0; i < world_.object_count(); ++i) {
+    if (world_.material(i).effects.any()) effect_objects_.push_back(i);
+    // no surface (a fluid region): never met by the proxy; its effects still act
+    if (!world_.material(i).surface) world_.set_enabled(i, false);
+  }
   // a device on virtual time says so by accepting a zero advance; its runs must be
   // repeatable, so wall-clock checks (the compute budget) do not apply to it
   virtual_time_ = device_.advance(0.0);
@@ -134,6 +140,8 @@ void HapticLoop::contact_stage(TickData& k) noexcept {
   const int touched = proxy_.plane_count > 0 ? proxy_.planes[0].object : -1;
   const Eigen::Vector3d v_rel = k.v_W - bodies_.surface_velocity(touched, proxy_.position);
   k.contact = contact_force(world_, proxy_, k.p_W, v_rel);
+  // effects: the touched object's on the contact, the others' fields on the hand
+  if (!effect_objects_.empty()) effects(k);
   // a grasped body pulls the hand through the coupling
   ToolPose tool;
   tool.p_W = k.p_W;
@@ -141,7 +149,7 @@ void HapticLoop::contact_stage(TickData& k) noexcept {
   tool.v_W = k.v_W;
   tool.gripper = k.sample.gripper_rad;
   k.coupling = bodies_.couple(world_, tool);
-  Eigen::Vector3d F_W = k.contact.force + k.coupling.force_on_hand;
+  Eigen::Vector3d F_W = k.contact.force + k.coupling.force_on_hand + k.field_force;
   // passivity control: the damping that dissipates what the environment generated
   if (pc_.def.enabled) {
     const Eigen::Vector3d F_pc = pc_.step(F_W, k.v_W, period_s_);
@@ -150,6 +158,31 @@ void HapticLoop::contact_stage(TickData& k) noexcept {
     F_W = F_pc;
   }
   k.F_D = def_.workspace.rotation.transpose() * F_W;
+}
+
+void HapticLoop::effects(TickData& k) noexcept {
+  for (const int object : effect_objects_) {
+    const EffectsDef& e = world_.material(object).effects;
+    StickSlipState& stick = stick_slip_[static_cast<std::size_t>(object)];
+    const bool touched = proxy_.in_contact && k.contact.object == object;
+    if (touched) {
+      // on the contact: its reaction reaches the touched body with the rest of it
+      if (e.has_vibration()) k.contact.force += vibration_force(e.vibration, k.sample.t, k.contact.normal);
+      if (e.has_stick_slip())
+        k.contact.force += stick_slip_force(e.stick_slip, stick, proxy_.position, k.contact.normal);
+    } else {
+      release(stick);
+    }
+    // fields (static objects only: the scene refuses them on a body); the drag acts inside
+    // the solid whether or not its surface is felt there (a hand that starts inside)
+    if (e.has_viscosity() && world_.contains(object, k.p_W))
+      k.field_force += viscous_force(e.viscosity, k.v_W);
+    if (e.has_magnet() && !touched && world_.enabled(object)) {
+      const WorldClosest c = world_.closest_object(object, proxy_.position, e.magnet.range_m);
+      if (c.found && c.object == object && c.distance > 0.0)
+        k.field_force += magnet_pull_n(e.magnet, c.distance) * (c.point - proxy_.position) / c.distance;
+    }
+  }
 }
 
 void HapticLoop::guard_stage(TickData& k) noexcept {

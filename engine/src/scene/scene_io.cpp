@@ -68,6 +68,37 @@ Eigen::Isometry3d read_pose(MapReader& o) {
   return X;
 }
 
+// haptic.effects: each effect a map of its own, every value bounded (effects_def.hpp)
+EffectsDef read_effects(MapReader e) {
+  EffectsDef fx;
+  if (e.has("magnet")) {
+    MapReader m = e.child("magnet");
+    fx.magnet.range_m = m.number("range_m", 1e-6, 1.0, "m");
+    fx.magnet.max_force_n = m.number("max_force_n", 0.0, 50.0, "N");
+    m.finish();
+  }
+  if (e.has("viscosity")) {
+    MapReader v = e.child("viscosity");
+    fx.viscosity.damping_n_s_per_m = v.number("damping_n_s_per_m", 0.0, 1e3, "N s/m");
+    v.finish();
+  }
+  if (e.has("vibration")) {
+    MapReader v = e.child("vibration");
+    // below the Nyquist frequency of a 1 kHz loop, with margin
+    fx.vibration.frequency_hz = v.number("frequency_hz", 1e-3, 400.0, "Hz");
+    fx.vibration.amplitude_n = v.number("amplitude_n", 0.0, 10.0, "N");
+    v.finish();
+  }
+  if (e.has("stick_slip")) {
+    MapReader t = e.child("stick_slip");
+    fx.stick_slip.stiffness_n_per_m = t.number("stiffness_n_per_m", 0.0, kStiffness, "N/m");
+    fx.stick_slip.max_force_n = t.number("max_force_n", 0.0, 50.0, "N");
+    t.finish();
+  }
+  e.finish();
+  return fx;
+}
+
 Material read_material(MapReader m, bool& enabled) {
   Material mat;
   enabled = m.boolean_or("enabled", true);
@@ -81,6 +112,8 @@ Material read_material(MapReader m, bool& enabled) {
   }
   mat.force_shading = m.boolean_or("force_shading", false);
   mat.two_sided = m.choice_or("faces", "both", {"both", "front"}) == "both";
+  mat.surface = m.boolean_or("surface", true);
+  if (m.has("effects")) mat.effects = read_effects(m.child("effects"));
   m.finish();
   return mat;
 }
@@ -152,6 +185,11 @@ void read_object(MapReader o, ObjectDef& obj, std::vector<std::string>& warnings
     if (obj.body.dynamic && obj.source == ObjectDef::Source::primitive &&
         obj.primitive.kind == ShapeKind::plane) {
       b.fail("", "a plane cannot be a dynamic body (it has no volume): leave out body");
+    }
+    // a field's reaction is not yet pushed onto a moving body: refused, not dropped
+    if (obj.body.dynamic && (obj.material.effects.has_magnet() || obj.material.effects.has_viscosity())) {
+      b.fail("", "a magnet or viscosity effect on a dynamic body is not supported (its reaction "
+                 "would not reach the body): put it on a static object");
     }
     b.finish();
   }

@@ -28,6 +28,7 @@
 #include "hapto/device/haptic_device.hpp"
 #include "hapto/device/kinematic_device.hpp"
 #include "hapto/engine/haptics/haptic_bodies.hpp"
+#include "hapto/engine/haptics/haptic_effects.hpp"
 #include "hapto/engine/haptics/haptic_exchange.hpp"
 #include "hapto/engine/haptics/haptic_world.hpp"
 #include "hapto/engine/haptics/passivity_control.hpp"
@@ -184,6 +185,7 @@ class HapticLoop {
     Eigen::Matrix3d R_W = Eigen::Matrix3d::Identity();
     ContactForce contact;
     CouplingForce coupling;
+    Eigen::Vector3d field_force = Eigen::Vector3d::Zero();  // magnets and viscosity [N]
     Eigen::Vector3d F_D = Eigen::Vector3d::Zero();  // force on the hand, after the guard [N]
     double scale = 0.0;                             // ramps and clip applied to the force
     double weight_hold = 1.0;                       // the stop's fade of the device's own weight
@@ -198,6 +200,7 @@ class HapticLoop {
   void kinematics_stage(TickData& k) noexcept;
   void bodies_stage(TickData& k) noexcept;
   void contact_stage(TickData& k) noexcept;
+  void effects(TickData& k) noexcept;  // inside contact_stage
   void guard_stage(TickData& k) noexcept;
   void write_stage(TickData& k) noexcept;
   void publish_stage(TickData& k) noexcept;
@@ -248,6 +251,8 @@ class HapticLoop {
   std::vector<char> inside_;          // per object: the hand is inside, its force is off
   std::vector<char> started_inside_;  // per object: inside_ was ever set
   int inside_count_ = 0;              // objects in inside_
+  std::vector<int> effect_objects_;   // the objects whose material has an effect
+  std::vector<StickSlipState> stick_slip_;  // per object
   double last_tick_wall_ = -1.0;
   double disabled_until_ = -1.0;  // watchdog hold [device time]
   int consecutive_misses_ = 0;

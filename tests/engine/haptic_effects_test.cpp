@@ -1,0 +1,260 @@
+// haptic_effects_test.cpp: the effects' physics, in the haptic loop.
+//
+// Setup: a tool moved along a prescribed path (PathDevice: position and velocity of the
+// path at each tick, in virtual time, no dynamics), so each tick's force is a function of
+// where the tool is, compared with the effect's law written out here; the fade-in ramp is
+// off (force_ramp_s = 0).
+// Expected properties:
+//   - magnet: along a line towards a 1 cm sphere the pull follows its profile (0 at the
+//     surface, max at range/2, 0 at range) towards the centre, and nothing beyond range;
+//     over a path in and back out its work is zero (a potential field: passive);
+//   - viscosity: in a region with no surface (surface: false) the force is -B v exactly
+//     inside, its power never positive, and outside nothing; the region is never touched;
+//   - vibration: pressed on a plane, the force's spectrum peaks at the vibration's
+//     frequency, A sin(2 pi f t) on top of the spring;
+//   - stick-slip: sliding at constant speed v on a plane, the tangential force is a
+//     sawtooth rising at K v to max_force_n, of period max_force_n / (K v);
+//   - a magnet or viscosity on a dynamic body is refused naming the file and the field.
+#include <cmath>
+#include <complex>
+#include <functional>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "hapto/core/errors.hpp"
+#include "hapto/device/haptic_device.hpp"
+#include "hapto/engine/haptics/haptic_loop.hpp"
+#include "hapto/engine/scene/scene_model.hpp"
+
+namespace hapto::engine {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kTick = 1e-3;
+
+// a tool that is where path(t) says, with its velocity, each tick; the force sent is kept
+class PathDevice final : public device::HapticDevice {
+ public:
+  using Path = std::function<void(double t, Eigen::Vector3d& p, Eigen::Vector3d& v)>;
+  explicit PathDevice(Path path) : path_(std::move(path)) {
+    caps_.name = "path";
+    caps_.workspace = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Constant(1.0)};
+  }
+  void open() override {}
+  void close() noexcept override {}
+  bool is_open() const noexcept override { return true; }
+  bool read(device::ToolSample& s) noexcept override {
+    s = device::ToolSample{};
+    s.t = t_;
+    s.sequence = ++sequence_;
+    path_(t_, s.p_DT, s.v_DT);
+    return true;
+  }
+  bool write(const device::ToolCommand& c) noexcept override {
+    force_ = c.f_D;
+    return true;
+  }
+  bool write_zero() noexcept override {
+    force_.setZero();
+    return true;
+  }
+  bool advance(double dt) noexcept override {
+    t_ += dt;
+    return true;
+  }
+  const device::HapticCapabilities& capabilities() const noexcept override { return caps_; }
+  const Eigen::Vector3d& force() const noexcept { return force_; }
+
+ private:
+  Path path_;
+  device::HapticCapabilities caps_;
+  double t_ = 0.0;
+  std::uint32_t sequence_ = 0;
+  Eigen::Vector3d force_ = Eigen::Vector3d::Zero();
+};
+
+HapticLoopDef loop_def() {
+  HapticLoopDef def;
+  def.compute_budget_s = 1e9;  // virtual time
+  def.force_ramp_s = 0.0;      // the law itself, not its fade-in
+  def.max_force_n = 100.0;
+  return def;
+}
+
+HapticWorld world_of(PrimitiveDef p) {
+  HapticWorldDef def;
+  def.primitives.push_back(p);
+  return HapticWorld(std::move(def));
+}
+
+// runs the loop for `ticks` on the path; each tick's (position, velocity, force) to `seen`
+void run_path(const HapticWorld& world, PathDevice::Path path, int ticks,
+              const std::function<void(const Eigen::Vector3d&, const Eigen::Vector3d&,
+                                       const Eigen::Vector3d&, const HapticState&)>& seen) {
+  PathDevice dev(path);
+  HapticLoop loop(dev, world, loop_def());
+  for (int k = 0; k < ticks; ++k) {
+    Eigen::Vector3d p, v;
+    path(k * kTick, p, v);
+    loop.tick();
+    seen(p, v, dev.force(), loop.state());
+    dev.advance(kTick);
+  }
+}
+
+TEST(HapticEffects, TheMagnetPullsAsItsProfileAndDoesNoWorkOverAClosedPath) {
+  PrimitiveDef ball;
+  ball.kind = ShapeKind::sphere;
+  ball.radius = 0.01;
+  ball.material.effects.magnet = {0.01, 2.0};  // 1 cm range, 2 N at 5 mm
+  const HapticWorld world = world_of(ball);
+  // in along x from 3 cm to 1.05 cm from the centre over 1 s, and back out over 1 s
+  const auto path = [](double t, Eigen::Vector3d& p, Eigen::Vector3d& v) {
+    const double s = t < 1.0 ? t : 2.0 - t;
+    p = Eigen::Vector3d(0.03 - 0.0195 * s, 0.0, 0.0);
+    v = Eigen::Vector3d((t < 1.0 ? -1.0 : 1.0) * 0.0195, 0.0, 0.0);
+  };
+  double work = 0.0, scale = 0.0, worst = 0.0;
+  Eigen::Vector3d last_p(0.03, 0, 0), last_f = Eigen::Vector3d::Zero();
+  int pulled = 0;
+  run_path(world, path, 2000,
+           [&](const Eigen::Vector3d& p, const Eigen::Vector3d&, const Eigen::Vector3d& f,
+               const HapticState& s) {
+             const double d = p.norm() - 0.01;
+             // the profile, written out: 0 at the surface, 2 N at 5 mm, 0 from 1 cm
+             const double pull = d >= 0.01 ? 0.0 : d <= 0.005 ? 2.0 * d / 0.005
+                                                              : 2.0 * (0.01 - d) / 0.005;
+             const Eigen::Vector3d expected = -pull * p.normalized();
+             worst = std::max(worst, (f - expected).norm());
+             if (pull > 0.1) ++pulled;
+             EXPECT_FALSE(s.in_contact);
+             // the work the field does on the hand, trapezoidal
+             work += 0.5 * (f + last_f).dot(p - last_p);
+             scale += 0.5 * (f + last_f).norm() * (p - last_p).norm();
+             last_p = p;
+             last_f = f;
+           });
+  EXPECT_LT(worst, 1e-9);
+  EXPECT_GT(pulled, 500);
+  ASSERT_GT(scale, 0.01);  // it pulled along the way
+  EXPECT_LT(std::abs(work), 1e-3 * scale);
+}
+
+TEST(HapticEffects, ViscosityIsMinusBVInsideAndNeverDoesPositiveWork) {
+  PrimitiveDef box;
+  box.kind = ShapeKind::box;
+  box.half_extent = Eigen::Vector3d(0.05, 0.05, 0.05);
+  box.material.surface = false;  // a fluid region: no surface, only the drag
+  box.material.effects.viscosity.damping_n_s_per_m = 4.0;
+  const HapticWorld world = world_of(box);
+  // from outside along x into the box and out of the far side, swaying in y and z
+  const auto path = [](double t, Eigen::Vector3d& p, Eigen::Vector3d& v) {
+    const double w = 2.0 * kPi;
+    p = Eigen::Vector3d(-0.08 + 0.16 * t, 0.02 * std::sin(2 * w * t), 0.01 * std::cos(w * t));
+    v = Eigen::Vector3d(0.16, 0.04 * w * std::cos(2 * w * t), -0.01 * w * std::sin(w * t));
+  };
+  int inside = 0, outside = 0;
+  run_path(world, path, 1000,
+           [&](const Eigen::Vector3d& p, const Eigen::Vector3d& v, const Eigen::Vector3d& f,
+               const HapticState& s) {
+             EXPECT_FALSE(s.in_contact);  // no surface to meet
+             if ((p.cwiseAbs().array() < 0.05).all()) {
+               ++inside;
+               EXPECT_LT((f + 4.0 * v).norm(), 1e-9);
+               EXPECT_LE(f.dot(v), 0.0);
+             } else {
+               ++outside;
+               EXPECT_EQ(f.norm(), 0.0);
+             }
+           });
+  EXPECT_GT(inside, 500);
+  EXPECT_GT(outside, 300);
+}
+
+// the DFT magnitude of x at frequency f (sampled every kTick)
+double dft_at(const std::vector<double>& x, double f) {
+  std::complex<double> sum = 0.0;
+  for (std::size_t k = 0; k < x.size(); ++k)
+    sum += x[k] * std::polar(1.0, -2.0 * kPi * f * static_cast<double>(k) * kTick);
+  return std::abs(sum) / static_cast<double>(x.size());
+}
+
+TEST(HapticEffects, VibrationInContactPeaksAtItsFrequency) {
+  PrimitiveDef plane;
+  plane.kind = ShapeKind::plane;  // z = 0, normal +z
+  plane.material.stiffness_n_per_m = 1000.0;
+  plane.material.effects.vibration = {150.0, 0.5};
+  const HapticWorld world = world_of(plane);
+  // from 1 cm above down to 2 mm in, over 0.1 s, then held for 1 s
+  const auto path = [](double t, Eigen::Vector3d& p, Eigen::Vector3d& v) {
+    const double z = t < 0.1 ? 0.01 - 0.12 * t : -0.002;
+    p = Eigen::Vector3d(0.0, 0.0, z);
+    v = Eigen::Vector3d(0.0, 0.0, t < 0.1 ? -0.12 : 0.0);
+  };
+  std::vector<double> fz;
+  int k = 0;
+  run_path(world, path, 1100,
+           [&](const Eigen::Vector3d&, const Eigen::Vector3d&, const Eigen::Vector3d& f,
+               const HapticState& s) {
+             if (++k > 100) {
+               EXPECT_TRUE(s.in_contact);
+               fz.push_back(f.z());
+             }
+           });
+  // the spring's 2 N plus 0.5 N at 150 Hz: the spectrum's peak (past 0 Hz) is at 150 Hz
+  double best_f = 0.0, best = 0.0;
+  for (double f = 5.0; f < 500.0; f += 1.0) {
+    const double a = dft_at(fz, f);
+    if (a > best) best = a, best_f = f;
+  }
+  EXPECT_NEAR(best_f, 150.0, 1.0);
+  EXPECT_NEAR(2.0 * best, 0.5, 0.02);  // a sine of amplitude A has |DFT| = A / 2
+}
+
+TEST(HapticEffects, StickSlipIsASawtoothOfTheClosedFormPeriod) {
+  PrimitiveDef plane;
+  plane.kind = ShapeKind::plane;
+  plane.material.stiffness_n_per_m = 2000.0;
+  plane.material.effects.stick_slip = {500.0, 1.0};  // K = 500 N/m, slips at 1 N
+  const HapticWorld world = world_of(plane);
+  const double v = 0.02;  // sliding speed [m/s]; period 1 / (500 * 0.02) = 0.1 s
+  const auto path = [v](double t, Eigen::Vector3d& p, Eigen::Vector3d& vel) {
+    p = Eigen::Vector3d(v * t, 0.0, -0.001);  // 1 mm in: 2 N normal
+    vel = Eigen::Vector3d(v, 0.0, 0.0);
+  };
+  std::vector<double> ft;
+  run_path(world, path, 1000,
+           [&](const Eigen::Vector3d&, const Eigen::Vector3d&, const Eigen::Vector3d& f,
+               const HapticState&) { ft.push_back(-f.x()); });
+  // the slips: where the tangential force drops
+  std::vector<int> slips;
+  for (std::size_t k = 1; k < ft.size(); ++k)
+    if (ft[k] < ft[k - 1] - 0.5) slips.push_back(static_cast<int>(k));
+  ASSERT_GE(slips.size(), 5u);
+  for (std::size_t i = 1; i < slips.size(); ++i)
+    EXPECT_NEAR((slips[i] - slips[i - 1]) * kTick, 1.0 / (500.0 * v), 2.0 * kTick);
+  // between slips it rises at K v per second, to max_force_n
+  const int a = slips[1] + 5, b = slips[2] - 5;
+  EXPECT_NEAR((ft[b] - ft[a]) / ((b - a) * kTick), 500.0 * v, 0.05 * 500.0 * v);
+  EXPECT_NEAR(ft[slips[2] - 1], 1.0, 500.0 * v * kTick + 1e-9);
+}
+
+TEST(HapticEffects, AFieldOnADynamicBodyIsRefusedNamingTheField) {
+  const std::string text =
+      "name: t\nobjects:\n"
+      "  - name: ball\n    primitive: sphere\n    radius_m: 0.01\n"
+      "    haptic: { effects: { magnet: { range_m: 0.01, max_force_n: 1 } } }\n"
+      "    body: { dynamic: true, mass_kg: 0.1 }\n";
+  try {
+    (void)parse_scene_text(text, "magnet.yaml");
+    FAIL() << "accepted";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("magnet.yaml"), std::string::npos) << what;
+    EXPECT_NE(what.find("magnet or viscosity"), std::string::npos) << what;
+  }
+}
+
+}  // namespace
+}  // namespace hapto::engine
