@@ -14,6 +14,8 @@
 //     frequency, A sin(2 pi f t) on top of the spring;
 //   - stick-slip: sliding at constant speed v on a plane, the tangential force is a
 //     sawtooth rising at K v to max_force_n, of period max_force_n / (K v);
+//   - the passive effects (viscosity, stick-slip) seen by the passivity observer (its
+//     zero-order-hold energy of the force on the hand): never below zero over the run;
 //   - a magnet or viscosity on a dynamic body is refused naming the file and the field.
 #include <cmath>
 #include <complex>
@@ -25,6 +27,7 @@
 #include "hapto/core/errors.hpp"
 #include "hapto/device/haptic_device.hpp"
 #include "hapto/engine/haptics/haptic_loop.hpp"
+#include "hapto/engine/haptics/passivity_control.hpp"
 #include "hapto/engine/scene/scene_model.hpp"
 
 namespace hapto::engine {
@@ -123,8 +126,9 @@ TEST(HapticEffects, TheMagnetPullsAsItsProfileAndDoesNoWorkOverAClosedPath) {
                const HapticState& s) {
              const double d = p.norm() - 0.01;
              // the profile, written out: 0 at the surface, 2 N at 5 mm, 0 from 1 cm
-             const double pull = d >= 0.01 ? 0.0 : d <= 0.005 ? 2.0 * d / 0.005
-                                                              : 2.0 * (0.01 - d) / 0.005;
+             const double pull = d >= 0.01    ? 0.0
+                                 : d <= 0.005 ? 2.0 * d / 0.005
+                                              : 2.0 * (0.01 - d) / 0.005;
              const Eigen::Vector3d expected = -pull * p.normalized();
              worst = std::max(worst, (f - expected).norm());
              if (pull > 0.1) ++pulled;
@@ -220,8 +224,10 @@ TEST(HapticEffects, StickSlipIsASawtoothOfTheClosedFormPeriod) {
   const HapticWorld world = world_of(plane);
   const double v = 0.02;  // sliding speed [m/s]; period 1 / (500 * 0.02) = 0.1 s
   const auto path = [v](double t, Eigen::Vector3d& p, Eigen::Vector3d& vel) {
-    p = Eigen::Vector3d(v * t, 0.0, -0.001);  // 1 mm in: 2 N normal
-    vel = Eigen::Vector3d(v, 0.0, 0.0);
+    // down from 1 cm above to 1 mm in (2 N normal) over 50 ms, sliding all along
+    const bool landing = t < 0.05;
+    p = Eigen::Vector3d(v * t, 0.0, landing ? 0.01 - 0.22 * t : -0.001);
+    vel = Eigen::Vector3d(v, 0.0, landing ? -0.22 : 0.0);
   };
   std::vector<double> ft;
   run_path(world, path, 1000,
@@ -238,6 +244,48 @@ TEST(HapticEffects, StickSlipIsASawtoothOfTheClosedFormPeriod) {
   const int a = slips[1] + 5, b = slips[2] - 5;
   EXPECT_NEAR((ft[b] - ft[a]) / ((b - a) * kTick), 500.0 * v, 0.05 * 500.0 * v);
   EXPECT_NEAR(ft[slips[2] - 1], 1.0, 500.0 * v * kTick + 1e-9);
+}
+
+// the least energy the passivity observer saw flow into the environment along the path
+double least_observed_energy(const HapticWorld& world, PathDevice::Path path, int ticks) {
+  PassivityController observer;
+  observer.def.enabled = true;
+  observer.def.max_damping_n_s_per_m = 0.0;  // a zero cap: it observes, never corrects
+  double least = 0.0;
+  run_path(world, std::move(path), ticks,
+           [&](const Eigen::Vector3d&, const Eigen::Vector3d& v, const Eigen::Vector3d& f,
+               const HapticState&) {
+             EXPECT_EQ(observer.step(f, v, kTick), f);
+             least = std::min(least, observer.energy_j);
+           });
+  return least;
+}
+
+TEST(HapticEffects, ThePassivityObserverSeesThePassiveEffectsStayPassive) {
+  // viscosity: the drag region crossed and swayed in (as above)
+  PrimitiveDef box;
+  box.kind = ShapeKind::box;
+  box.half_extent = Eigen::Vector3d(0.05, 0.05, 0.05);
+  box.material.surface = false;
+  box.material.effects.viscosity.damping_n_s_per_m = 4.0;
+  const auto sway = [](double t, Eigen::Vector3d& p, Eigen::Vector3d& v) {
+    const double w = 2.0 * kPi;
+    p = Eigen::Vector3d(-0.08 + 0.16 * t, 0.02 * std::sin(2 * w * t), 0.01 * std::cos(w * t));
+    v = Eigen::Vector3d(0.16, 0.04 * w * std::cos(2 * w * t), -0.01 * w * std::sin(w * t));
+  };
+  EXPECT_GE(least_observed_energy(world_of(box), sway, 1000), -1e-12);
+  // stick-slip: pressed on a plane and slid to and fro over several slips
+  PrimitiveDef plane;
+  plane.kind = ShapeKind::plane;
+  plane.material.stiffness_n_per_m = 2000.0;
+  plane.material.effects.stick_slip = {500.0, 1.0};
+  const auto rub = [](double t, Eigen::Vector3d& p, Eigen::Vector3d& v) {
+    const bool landing = t < 0.05;
+    const double w = 2.0 * kPi * 2.0;  // 2 Hz, 2 cm amplitude: 0.25 m/s at most
+    p = Eigen::Vector3d(0.02 * std::sin(w * t), 0.0, landing ? 0.01 - 0.22 * t : -0.001);
+    v = Eigen::Vector3d(0.02 * w * std::cos(w * t), 0.0, landing ? -0.22 : 0.0);
+  };
+  EXPECT_GE(least_observed_energy(world_of(plane), rub, 1500), -1e-12);
 }
 
 TEST(HapticEffects, AFieldOnADynamicBodyIsRefusedNamingTheField) {
