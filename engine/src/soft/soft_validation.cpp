@@ -291,4 +291,26 @@ double rotation_test(const TetMesh& mesh, const SoftMaterialDef& material,
   return worst / scale;
 }
 
+TetMesh make_jittered_box_tets(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi,
+                               double resolution_m, double jitter, int nodes_per_element,
+                               std::mt19937& rng) {
+  if (!(jitter >= 0.0) || !std::isfinite(jitter))
+    throw InputError("jittered box", 0, 0, "jitter", "must be finite and >= 0");
+  if (nodes_per_element != TetMesh::kLinear && nodes_per_element != TetMesh::kQuadratic)
+    throw InputError("jittered box", 0, 0, "nodes_per_element", "must be 4 or 10");
+  const TetMesh base = make_box_tets(lo, hi, resolution_m);
+  std::vector<Eigen::Vector3d> nodes = base.nodes();
+  const double tol = 1e-9 * (hi - lo).norm();
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  for (Eigen::Vector3d& p : nodes) {
+    const bool face =
+        ((p - lo).array().abs() <= tol).any() || ((p - hi).array().abs() <= tol).any();
+    if (face) continue;
+    const double u = unit(rng), v = unit(rng), w = unit(rng);
+    p += jitter * resolution_m * Eigen::Vector3d(u, v, w);
+  }
+  TetMesh linear(std::move(nodes), base.connectivity(), TetMesh::kLinear, {"jittered box", {}, {}});
+  return nodes_per_element == TetMesh::kQuadratic ? linear.to_quadratic() : linear;
+}
+
 }  // namespace hapto::engine

@@ -13,7 +13,10 @@
 //     every interior node to 1e-9 relative (4- and 10-node);
 //   - rigid rotation: a body turned 90 degrees (random axis) and moved has co-rotated elastic
 //     force below 1e-9 of what the linear model gives for that motion;
-//   - the sparse K assembled equals the sum of the dense element matrices.
+//   - the sparse K assembled equals the sum of the dense element matrices;
+//   - the jittered box (make_jittered_box_tets, which the patch and rotation tests and
+//     `hapto soft patch` use) keeps the grid's elements and its face nodes, moves the inside
+//     nodes within the jitter, the same for one seed in 4- and 10-node meshes.
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -24,6 +27,7 @@
 #include <Eigen/Dense>
 #include <Eigen/Geometry>
 
+#include "hapto/core/errors.hpp"
 #include "hapto/engine/soft/corotational_fem.hpp"
 #include "hapto/engine/soft/soft_validation.hpp"
 #include "hapto/engine/soft/tet_lattice.hpp"
@@ -57,15 +61,7 @@ Eigen::Matrix3d random_rotation(double angle) {
 
 // a box lattice with its interior nodes moved up to 0.2 of a cell (the mesh stays valid)
 TetMesh jittered_box(int per, double size, double h) {
-  const TetMesh base = make_box_tets({0, 0, 0}, {size, 0.8 * size, 0.6 * size}, h);
-  auto nodes = base.nodes();
-  const Eigen::Vector3d hi(size, 0.8 * size, 0.6 * size);
-  for (auto& p : nodes) {
-    const bool boundary = (p.array().abs() < 1e-12).any() || ((p - hi).array().abs() < 1e-12).any();
-    if (!boundary) p += 0.2 * h * Eigen::Vector3d(uniform(-1, 1), uniform(-1, 1), uniform(-1, 1));
-  }
-  TetMesh linear(nodes, base.connectivity(), TetMesh::kLinear);
-  return per == TetMesh::kQuadratic ? linear.to_quadratic() : linear;
+  return make_jittered_box_tets({0, 0, 0}, {size, 0.8 * size, 0.6 * size}, h, 0.2, per, rng());
 }
 
 TetMesh one_element(int per) {
@@ -184,6 +180,35 @@ TEST(CorotationalFem, SparseAssemblyIsTheSumOfElementMatrices) {
             r * fem.element_stiffness(e).block<3, 3>(3 * a, 3 * b) * r.transpose();
   }
   EXPECT_LT((dense(fem) - sum).norm(), 1e-12 * sum.norm());
+}
+
+TEST(SoftValidation, JitteredBoxKeepsItsFacesAndMovesOnlyTheInsideWithinTheJitter) {
+  const Eigen::Vector3d lo(-0.01, 0.0, 0.002), hi(0.02, 0.012, 0.02);
+  const double h = 0.006;
+  const TetMesh grid = make_box_tets(lo, hi, h);
+  std::mt19937 a(7), b(7);
+  const TetMesh one = make_jittered_box_tets(lo, hi, h, 0.2, TetMesh::kLinear, a);
+  const TetMesh two = make_jittered_box_tets(lo, hi, h, 0.2, TetMesh::kQuadratic, b);
+  ASSERT_EQ(one.node_count(), grid.node_count());
+  EXPECT_EQ(one.connectivity(), grid.connectivity());
+  EXPECT_EQ(two.element_count(), grid.element_count());
+  EXPECT_TRUE(two.quadratic());
+  std::size_t moved = 0;
+  for (std::size_t i = 0; i < grid.node_count(); ++i) {
+    const Eigen::Vector3d& p = grid.nodes()[i];
+    const Eigen::Vector3d d = one.nodes()[i] - p;
+    const bool face =
+        ((p - lo).array().abs() < 1e-12).any() || ((p - hi).array().abs() < 1e-12).any();
+    if (face) {
+      EXPECT_EQ(d.norm(), 0.0) << i;
+    }
+    EXPECT_LE(d.cwiseAbs().maxCoeff(), 0.2 * h) << i;
+    EXPECT_EQ((two.nodes()[i] - one.nodes()[i]).norm(), 0.0) << i;  // the same seed, the same move
+    moved += d.norm() > 0.0 ? 1 : 0;
+  }
+  EXPECT_GT(moved, 0u);
+  EXPECT_THROW(make_jittered_box_tets(lo, hi, h, -0.1, TetMesh::kLinear, a), InputError);
+  EXPECT_THROW(make_jittered_box_tets(lo, hi, h, 0.2, 7, a), InputError);
 }
 
 TEST(SoftValidation, PatchTestReproducesAUniformStrainInside) {

@@ -11,11 +11,14 @@
 //   patch_test        u = G X held on the boundary nodes, solved inside: the worst interior
 //                     node's error relative to the largest |G X|;
 //   rotation_test     x = Q X + t: the co-rotated elastic force's largest node force relative
-//                     to the largest the linear model gives for the same motion.
+//                     to the largest the linear model gives for the same motion;
+//   make_jittered_box_tets  the meshes of those two: a box grid with its interior nodes moved
+//                     at random (seeded), so that the tests do not pass on a regular grid alone.
 // All are small-strain static solves (the beam and Hertz are small-strain theories).
 #pragma once
 
 #include <cstddef>
+#include <random>
 
 #include <Eigen/Core>
 
@@ -79,5 +82,16 @@ double patch_test(const TetMesh& mesh, const SoftMaterialDef& material,
                   const Eigen::Matrix3d& gradient);
 double rotation_test(const TetMesh& mesh, const SoftMaterialDef& material,
                      const Eigen::Matrix3d& rotation, const Eigen::Vector3d& translation);
+
+// make_box_tets(lo, hi, resolution_m) with every node off the box's faces moved by
+// jitter * resolution_m * (u, v, w), u, v, w uniform in [-1, 1) drawn from rng in node order
+// (x, then y, then z of each node); 10-node elements get their mid-edge nodes after the move
+// (straight edges). The tests and `hapto soft patch` use jitter 0.2. A jitter that inverts an
+// element is refused by TetMesh (the element named); throws hapto::InputError (file
+// "jittered box", field "jitter") for a jitter < 0 or not finite, and (field
+// "nodes_per_element") for anything but 4 or 10.
+TetMesh make_jittered_box_tets(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi,
+                               double resolution_m, double jitter, int nodes_per_element,
+                               std::mt19937& rng);
 
 }  // namespace hapto::engine
