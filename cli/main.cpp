@@ -18,6 +18,7 @@
 #include "cli/passivity_command.hpp"
 #include "cli/run_command.hpp"
 #include "cli/scene_commands.hpp"
+#include "cli/soft_command.hpp"
 #include "cli/touch_command.hpp"
 #include "cli/view_command.hpp"
 #include "hapto/core/yaml_reader.hpp"
@@ -44,6 +45,7 @@ const char* kUsage =
     "  capture         headless frames of a scene (PNG, and MP4 with ffmpeg)\n"
     "  view [SCENE]    the scene live in a window; --device pointer: the mouse moves the tool\n"
     "  passivity       largest stable and passive wall K, the bounds, PC; sweep: maps\n"
+    "  soft beam       the soft-body FEM against elasticity theory: a cantilever (--json)\n"
     "\n"
     "Every command takes --help; commands that report figures take --json.\n";
 
@@ -70,6 +72,7 @@ int run_command(const std::vector<std::string>& words) {
     if (words[0] == "scene") return hapto::cli::run_scene_command(rest);
     if (words[0] == "capture") return hapto::cli::run_capture_command(rest);
     if (words[0] == "view") return hapto::cli::run_view_command(rest);
+    if (words[0] == "soft") return hapto::cli::run_soft_command(rest);
     std::cerr << "hapto: unknown command '" << words[0] << "'\n\n" << kUsage;
     return 2;
   } catch (const hapto::cli::UsageError& e) {

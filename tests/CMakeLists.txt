@@ -50,7 +50,8 @@ hapto_test(cli_tests hapto_cli
   cli/input_files_test.cpp
   cli/outputs_test.cpp
   cli/run_test.cpp
-  cli/scene_check_test.cpp)
+  cli/scene_check_test.cpp
+  cli/soft_command_test.cpp)
 add_dependencies(cli_tests hapto)
 # (the output tests parse what hapto writes with nlohmann-json)
 find_package(nlohmann_json 3 REQUIRED)

@@ -1,0 +1,142 @@
+// soft_command.cpp: `hapto soft beam|indent|patch`. Each reads its flags, hands them to the
+// library's validation problem (engine/soft/soft_validation.hpp) and prints what it returns.
+// The library checks the values: its InputError names the field, which is turned back into
+// the flag's name here, so a bad value is a bad flag (exit 2) like every other command's.
+#include "cli/soft_command.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <limits>
+#include <utility>
+
+#include "cli/args.hpp"
+#include "cli/json.hpp"
+#include "hapto/core/errors.hpp"
+#include "hapto/engine/soft/soft_validation.hpp"
+
+namespace hapto::cli {
+
+namespace {
+
+using FieldFlags = std::vector<std::pair<const char*, const char*>>;  // library field, flag
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// any finite number: the library says which are allowed (and names the field)
+double value_of(const Args& args, const char* flag, double fallback) {
+  return args.number(flag, fallback, -kInf, kInf);
+}
+
+// --element tet4|tet10 as nodes per element
+int element_of(const Args& args, const std::string& command) {
+  const std::string e = args.text("--element", "tet10");
+  if (e == "tet10") return engine::TetMesh::kQuadratic;
+  if (e == "tet4") return engine::TetMesh::kLinear;
+  throw UsageError("--element: expected tet4 or tet10, got '" + e + "' (" + command + ")");
+}
+
+const char* element_name(int nodes_per_element) {
+  return nodes_per_element == engine::TetMesh::kQuadratic ? "tet10" : "tet4";
+}
+
+// the library's refusal of a field as the refusal of the flag that set it
+[[noreturn]] void refuse(const InputError& e, const FieldFlags& flags, const std::string& command) {
+  for (const auto& [field, flag] : flags)
+    if (e.field() == field) throw UsageError(std::string(flag) + ": " + e.what());
+  throw UsageError(command + ": " + e.what());
+}
+
+// a direct solve of more cells than this takes hours and more memory than the machine has
+constexpr double kMaxBeamCells = 50'000;
+
+int soft_beam(const std::vector<std::string>& argv) {
+  const engine::BeamDef d;
+  Args args("soft beam", argv,
+            {{"--length", "L", "beam length along x [m] (default 0.1)"},
+             {"--width", "W", "width along y [m] (default 0.01)"},
+             {"--height", "H", "height along z [m] (default 0.01)"},
+             {"--youngs", "E", "Young's modulus [Pa] (default 100000)"},
+             {"--poisson", "NU", "Poisson's ratio, -1 < NU < 0.5 (default 0.3)"},
+             {"--load", "F", "tip load along -z [N] (default 0.01)"},
+             {"--resolution", "h", "cell edge [m] (default 0: H / 2)"},
+             {"--element", "tet4|tet10", "the element (default tet10)"},
+             {"--json", "", "print one JSON object on stdout"}});
+  if (args.help()) {
+    std::cout << args.usage(
+        "A cantilever clamped at x = 0 with a static tip load F along -z, spread over the end\n"
+        "face, solved by the FEM (linear elasticity); its tip deflection against\n"
+        "Euler-Bernoulli's F L^3 / (3 E I), I = W H^3 / 12 (docs/soft.md).");
+    return 0;
+  }
+  engine::BeamDef def;
+  def.length_m = value_of(args, "--length", d.length_m);
+  def.width_m = value_of(args, "--width", d.width_m);
+  def.height_m = value_of(args, "--height", d.height_m);
+  def.youngs_modulus_pa = value_of(args, "--youngs", d.youngs_modulus_pa);
+  def.poisson_ratio = value_of(args, "--poisson", d.poisson_ratio);
+  def.load_n = value_of(args, "--load", d.load_n);
+  def.resolution_m = args.number("--resolution", d.resolution_m, 0.0, kInf);
+  def.nodes_per_element = element_of(args, "soft beam");
+  if (def.length_m > 0.0 && def.width_m > 0.0 && def.height_m > 0.0) {
+    const double h = def.resolution_m > 0.0 ? def.resolution_m : 0.5 * def.height_m;
+    const double cells =
+        std::ceil(def.length_m / h) * std::ceil(def.width_m / h) * std::ceil(def.height_m / h);
+    if (cells > kMaxBeamCells) {
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "would make %.3g cells, more than %.0f (a direct solve)",
+                    cells, kMaxBeamCells);
+      throw UsageError(std::string(args.has("--resolution") ? "--resolution" : "--height") + ": " +
+                       buf);
+    }
+  }
+  engine::BeamResult r;
+  try {
+    r = engine::solve_cantilever(def);
+  } catch (const InputError& e) {
+    refuse(e,
+           {{"length_m", "--length"},
+            {"width_m", "--width"},
+            {"height_m", "--height"},
+            {"youngs_modulus_pa", "--youngs"},
+            {"poisson_ratio", "--poisson"},
+            {"load_n", "--load"},
+            {"resolution_m", "--resolution"}},
+           "soft beam");
+  }
+  if (args.has("--json")) {
+    Json j;
+    j.begin_object();
+    j.value("tip_deflection_m", r.tip_deflection_m);
+    j.value("euler_bernoulli_m", r.euler_bernoulli_m);
+    j.value("relative_error", r.relative_error);
+    j.value("elements", static_cast<long long>(r.elements));
+    j.value("nodes", static_cast<long long>(r.nodes));
+    j.value("solve_ms", r.solve_ms);
+    j.value("element", element_name(def.nodes_per_element));
+    j.end_object();
+    std::cout << j.str() << "\n";
+  } else {
+    std::printf(
+        "cantilever: tip deflection %.6g m, Euler-Bernoulli %.6g m, error %+.3f %%\n"
+        "  %zu %s elements, %zu nodes, solved in %.1f ms\n",
+        r.tip_deflection_m, r.euler_bernoulli_m, 100.0 * r.relative_error, r.elements,
+        element_name(def.nodes_per_element), r.nodes, r.solve_ms);
+  }
+  return 0;
+}
+
+}  // namespace
+
+int run_soft_command(const std::vector<std::string>& argv) {
+  const std::string usage = "usage: hapto soft beam [flags]   (--help on each)\n";
+  if (argv.empty() || argv[0] == "--help" || argv[0] == "-h") {
+    std::cout << usage;
+    return argv.empty() ? 2 : 0;
+  }
+  const std::vector<std::string> rest(argv.begin() + 1, argv.end());
+  if (argv[0] == "beam") return soft_beam(rest);
+  throw UsageError("soft: unknown subcommand '" + argv[0] + "'\n" + usage);
+}
+
+}  // namespace hapto::cli

@@ -1,0 +1,142 @@
+// soft_command_test.cpp: `hapto soft beam|indent|patch` run as a user runs them.
+//
+// Properties (parameters from std::mt19937 seeded 15: E log-uniform in 1 kPa..1 MPa, nu in
+// 0.2..0.45, beam slenderness L/H in 10..40):
+//   - beam --json prints one JSON object with the keys; euler_bernoulli_m is
+//     F L^3 / (3 E I), I = W H^3 / 12, computed here from the flags; the tip deflection is
+//     within 3 % of it at the default resolution, and relative_error is (tip - EB) / EB;
+//   - each bad flag (a negative or zero size, nu >= 0.5, a non-number, an unknown flag, a
+//     bad --element) is refused with the status other commands give a bad flag, a message
+//     naming the flag, and nothing on stdout.
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "run_hapto.hpp"
+#include "tests/scratch_dir.hpp"
+
+namespace {
+
+using hapto_test::Result;
+
+std::mt19937& rng() {
+  static std::mt19937 r(15);
+  return r;
+}
+double uniform(double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng()); }
+double log_uniform(double a, double b) { return std::exp(uniform(std::log(a), std::log(b))); }
+
+// a number as a flag's value, exactly (17 significant digits read back to the same double)
+std::string exact(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+struct Outcome {
+  int status = -1;
+  std::string out, err;
+};
+
+// hapto ARGS with stdout and stderr apart
+Outcome run_soft(const std::string& args) {
+  static const hapto_test::ScratchDir dir("soft_command");
+  const std::filesystem::path out = dir.path / "stdout.txt";
+  const Result r = hapto_test::run_stdout_to(args, out.string());
+  return {r.status, hapto_test::read_whole_file(out), r.out};
+}
+
+// the one JSON object a command printed, its keys checked
+nlohmann::json report(const Outcome& o, const std::vector<const char*>& keys) {
+  EXPECT_EQ(o.status, 0) << o.err;
+  const nlohmann::json j = nlohmann::json::parse(o.out, nullptr, false);
+  EXPECT_TRUE(j.is_object()) << o.out;
+  if (!j.is_object()) return nlohmann::json::object();
+  for (const char* key : keys) EXPECT_TRUE(j.contains(key)) << key << " in " << o.out;
+  return j;
+}
+
+double number(const nlohmann::json& j, const char* key) {
+  return j.contains(key) && j[key].is_number() ? j[key].get<double>() : std::nan("");
+}
+
+TEST(SoftCommand, BeamIsWithinThreePercentOfEulerBernoulliComputedHere) {
+  const double e = log_uniform(1e3, 1e6), nu = uniform(0.2, 0.45);
+  const double h = 0.01 * uniform(0.5, 2.0), w = h * uniform(0.5, 1.5);
+  const double l = h * uniform(10.0, 40.0), f = log_uniform(1e-3, 1e-1);
+  const Outcome o = run_soft("soft beam --json --length " + exact(l) + " --width " + exact(w) +
+                             " --height " + exact(h) + " --youngs " + exact(e) + " --poisson " +
+                             exact(nu) + " --load " + exact(f));
+  const nlohmann::json j = report(o, {"tip_deflection_m", "euler_bernoulli_m", "relative_error",
+                                      "elements", "nodes", "solve_ms"});
+  const double eb = f * l * l * l / (3.0 * e * (w * h * h * h / 12.0));
+  const double tip = number(j, "tip_deflection_m");
+  EXPECT_NEAR(number(j, "euler_bernoulli_m"), eb, 1e-9 * eb);
+  EXPECT_NEAR(number(j, "relative_error"), (tip - eb) / eb, 1e-8);
+  EXPECT_LT(std::abs(tip - eb), 0.03 * eb) << "L/H " << l / h << " nu " << nu;
+  EXPECT_TRUE(j["elements"].is_number_integer());
+  EXPECT_TRUE(j["nodes"].is_number_integer());
+  EXPECT_EQ(j["elements"].get<long long>() % 6, 0);  // each cell cut into 6 tets
+  EXPECT_GT(j["nodes"].get<long long>(), j["elements"].get<long long>() / 6);
+  EXPECT_GT(number(j, "solve_ms"), 0.0);
+  RecordProperty("beam_relative_error", exact(number(j, "relative_error")));
+}
+
+TEST(SoftCommand, TheTextReportGivesEulerBernoulliAndTheElement) {
+  const double l = uniform(0.05, 0.2);
+  const Outcome o = run_soft("soft beam --element tet4 --length " + exact(l));
+  EXPECT_EQ(o.status, 0) << o.err;
+  // F L^3 / (3 E I) with BeamDef's defaults: F 0.01 N, E 100 kPa, W = H = 0.01 m
+  char eb[64];
+  std::snprintf(eb, sizeof eb, "Euler-Bernoulli %.6g m", 0.01 * l * l * l / (1e5 * 1e-8 / 4.0));
+  EXPECT_NE(o.out.find(eb), std::string::npos) << eb << " in " << o.out;
+  EXPECT_NE(o.out.find("tet4 elements"), std::string::npos) << o.out;
+}
+
+TEST(SoftCommand, EachSubcommandHasHelp) {
+  for (const std::string sub : {"beam"}) {
+    const Outcome o = run_soft("soft " + sub + " --help");
+    EXPECT_EQ(o.status, 0) << sub << "\n" << o.err;
+    EXPECT_EQ(o.out.rfind("usage: hapto soft " + sub + " [flags]", 0), 0u) << o.out;
+  }
+}
+
+TEST(SoftCommand, EveryBadFlagIsRefusedNamingTheFlag) {
+  // what another command gives a bad flag's value
+  const Outcome other = run_soft("touch --mesh icosphere:2 --sphere-radius abc");
+  ASSERT_NE(other.status, 0);
+  EXPECT_EQ(other.status, 2);
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"soft beam --length -0.1", "--length"},
+      {"soft beam --width 0", "--width"},
+      {"soft beam --height -1e-3", "--height"},
+      {"soft beam --youngs -5", "--youngs"},
+      {"soft beam --poisson 0.5", "--poisson"},
+      {"soft beam --poisson 0.7", "--poisson"},
+      {"soft beam --load 0", "--load"},
+      {"soft beam --youngs abc", "--youngs"},
+      {"soft beam --length 0.1m", "--length"},
+      {"soft beam --poisson nan", "--poisson"},
+      {"soft beam --resolution -0.001", "--resolution"},
+      {"soft beam --resolution 1e-6", "--resolution"},  // 10^12 cells: refused, not tried
+      {"soft beam --element tet7", "--element"},
+      {"soft beam --lenght 0.1", "--lenght"},
+      {"soft beam --json=1", "--json"},
+      {"soft bend", "bend"},
+  };
+  for (const auto& [args, flag] : cases) {
+    const Outcome o = run_soft(args);
+    EXPECT_EQ(o.status, other.status) << args << "\n" << o.err;
+    EXPECT_NE(o.err.find(flag), std::string::npos) << args << "\n" << o.err;
+    EXPECT_EQ(o.err.rfind("hapto: ", 0), 0u) << args << "\n" << o.err;
+    EXPECT_EQ(o.out, "") << args;
+  }
+}
+
+}  // namespace
