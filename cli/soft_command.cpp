@@ -126,16 +126,95 @@ int soft_beam(const std::vector<std::string>& argv) {
   return 0;
 }
 
+// finer cells than this within the contact radius take minutes to hours (a = 3 h: 43 s)
+constexpr double kMinCellsPerContactRadius = 0.25;  // h >= a / 4
+
+int soft_indent(const std::vector<std::string>& argv) {
+  const engine::IndentDef d;
+  Args args("soft indent", argv,
+            {{"--youngs", "E", "Young's modulus [Pa] (default 10000)"},
+             {"--poisson", "NU", "Poisson's ratio, -1 < NU < 0.5 (default 0.3)"},
+             {"--indenter-radius", "R", "the rigid sphere's radius [m] (default 0.01)"},
+             {"--depth", "D", "pressing depth, D < R [m] (default 0.0005)"},
+             {"--block-size", "S", "the quarter block's edge [m] (default 0: 40 sqrt(R D))"},
+             {"--resolution", "h", "cell edge under the sphere [m] (default 0: sqrt(R D) / 2)"},
+             {"--element", "tet4|tet10", "the element (default tet10)"},
+             {"--json", "", "print one JSON object on stdout"}});
+  if (args.help()) {
+    std::cout << args.usage(
+        "A rigid sphere of radius R pressed D into an elastic block whose base is fixed (a\n"
+        "quarter of it, with symmetry planes), frictionless contact solved exactly on the\n"
+        "surface nodes; the force against Hertz's 4/3 E / (1 - NU^2) sqrt(R) D^(3/2)\n"
+        "(docs/soft.md). Takes seconds at the defaults.");
+    return 0;
+  }
+  engine::IndentDef def;
+  def.youngs_modulus_pa = value_of(args, "--youngs", d.youngs_modulus_pa);
+  def.poisson_ratio = value_of(args, "--poisson", d.poisson_ratio);
+  def.indenter_radius_m = value_of(args, "--indenter-radius", d.indenter_radius_m);
+  def.depth_m = value_of(args, "--depth", d.depth_m);
+  def.block_size_m = args.number("--block-size", d.block_size_m, 0.0, kInf);
+  def.resolution_m = args.number("--resolution", d.resolution_m, 0.0, kInf);
+  def.nodes_per_element = element_of(args, "soft indent");
+  const double a = std::sqrt(def.indenter_radius_m * def.depth_m);  // NaN for a bad R or D
+  if (def.resolution_m > 0.0 && def.resolution_m < kMinCellsPerContactRadius * a) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf,
+                  "%g is finer than sqrt(R D) / 4 = %g (the solve would take hours)",
+                  def.resolution_m, kMinCellsPerContactRadius * a);
+    throw UsageError(std::string("--resolution: ") + buf);
+  }
+  engine::IndentResult r;
+  try {
+    r = engine::solve_indentation(def);
+  } catch (const InputError& e) {
+    refuse(e,
+           {{"youngs_modulus_pa", "--youngs"},
+            {"poisson_ratio", "--poisson"},
+            {"indenter_radius_m", "--indenter-radius"},
+            {"depth_m", "--depth"},
+            {"block_size_m", "--block-size"},
+            {"resolution_m", "--resolution"}},
+           "soft indent");
+  }
+  if (args.has("--json")) {
+    Json j;
+    j.begin_object();
+    j.value("force_n", r.force_n);
+    j.value("hertz_n", r.hertz_n);
+    j.value("relative_error", r.relative_error);
+    j.value("contact_radius_m", r.contact_radius_m);
+    j.value("hertz_contact_radius_m", r.hertz_contact_radius_m);
+    j.value("contact_nodes", static_cast<long long>(r.contact_nodes));
+    j.value("elements", static_cast<long long>(r.elements));
+    j.value("nodes", static_cast<long long>(r.nodes));
+    j.value("solve_ms", r.solve_ms);
+    j.value("element", element_name(def.nodes_per_element));
+    j.end_object();
+    std::cout << j.str() << "\n";
+  } else {
+    std::printf(
+        "indentation: force %.6g N, Hertz %.6g N, error %+.3f %%\n"
+        "  contact radius %.4g m (Hertz sqrt(R D) %.4g m), %zu nodes in contact\n"
+        "  quarter model: %zu %s elements, %zu nodes, solved in %.1f ms\n",
+        r.force_n, r.hertz_n, 100.0 * r.relative_error, r.contact_radius_m,
+        r.hertz_contact_radius_m, r.contact_nodes, r.elements, element_name(def.nodes_per_element),
+        r.nodes, r.solve_ms);
+  }
+  return 0;
+}
+
 }  // namespace
 
 int run_soft_command(const std::vector<std::string>& argv) {
-  const std::string usage = "usage: hapto soft beam [flags]   (--help on each)\n";
+  const std::string usage = "usage: hapto soft beam|indent [flags]   (--help on each)\n";
   if (argv.empty() || argv[0] == "--help" || argv[0] == "-h") {
     std::cout << usage;
     return argv.empty() ? 2 : 0;
   }
   const std::vector<std::string> rest(argv.begin() + 1, argv.end());
   if (argv[0] == "beam") return soft_beam(rest);
+  if (argv[0] == "indent") return soft_indent(rest);
   throw UsageError("soft: unknown subcommand '" + argv[0] + "'\n" + usage);
 }
 

@@ -5,6 +5,10 @@
 //   - beam --json prints one JSON object with the keys; euler_bernoulli_m is
 //     F L^3 / (3 E I), I = W H^3 / 12, computed here from the flags; the tip deflection is
 //     within 3 % of it at the default resolution, and relative_error is (tip - EB) / EB;
+//   - indent --json (R 5..20 mm, D/R 0.02..0.1, a block of 20 sqrt(R D) at cells of
+//     sqrt(R D): coarser than the defaults, to keep it under a second) has the keys;
+//     hertz_n is 4/3 E / (1 - nu^2) sqrt(R) D^(3/2) computed here, the force is within 10 %
+//     of it, and the contact radius is within a cell of sqrt(R D);
 //   - each bad flag (a negative or zero size, nu >= 0.5, a non-number, an unknown flag, a
 //     bad --element) is refused with the status other commands give a bad flag, a message
 //     naming the flag, and nothing on stdout.
@@ -88,6 +92,27 @@ TEST(SoftCommand, BeamIsWithinThreePercentOfEulerBernoulliComputedHere) {
   RecordProperty("beam_relative_error", exact(number(j, "relative_error")));
 }
 
+TEST(SoftCommand, IndentIsWithinTenPercentOfHertzComputedHere) {
+  const double e = log_uniform(1e3, 1e6), nu = uniform(0.2, 0.45);
+  const double r = uniform(0.005, 0.02), d = r * uniform(0.02, 0.1), a = std::sqrt(r * d);
+  const Outcome o = run_soft("soft indent --json --youngs " + exact(e) + " --poisson " + exact(nu) +
+                             " --indenter-radius " + exact(r) + " --depth " + exact(d) +
+                             " --block-size " + exact(20.0 * a) + " --resolution " + exact(a));
+  const nlohmann::json j =
+      report(o, {"force_n", "hertz_n", "relative_error", "contact_radius_m",
+                 "hertz_contact_radius_m", "contact_nodes", "elements", "nodes", "solve_ms"});
+  const double hertz = 4.0 / 3.0 * e / (1.0 - nu * nu) * std::sqrt(r) * std::pow(d, 1.5);
+  const double force = number(j, "force_n");
+  EXPECT_NEAR(number(j, "hertz_n"), hertz, 1e-9 * hertz);
+  EXPECT_NEAR(number(j, "relative_error"), (force - hertz) / hertz, 1e-8);
+  EXPECT_LT(std::abs(force - hertz), 0.10 * hertz) << "nu " << nu << " D/R " << d / r;
+  EXPECT_NEAR(number(j, "hertz_contact_radius_m"), a, 1e-9 * a);
+  EXPECT_NEAR(number(j, "contact_radius_m"), a, a);  // the outermost node in contact: a cell
+  EXPECT_GT(j["contact_nodes"].get<long long>(), 0);
+  EXPECT_EQ(j["elements"].get<long long>() % 6, 0);
+  RecordProperty("indent_relative_error", exact(number(j, "relative_error")));
+}
+
 TEST(SoftCommand, TheTextReportGivesEulerBernoulliAndTheElement) {
   const double l = uniform(0.05, 0.2);
   const Outcome o = run_soft("soft beam --element tet4 --length " + exact(l));
@@ -100,7 +125,7 @@ TEST(SoftCommand, TheTextReportGivesEulerBernoulliAndTheElement) {
 }
 
 TEST(SoftCommand, EachSubcommandHasHelp) {
-  for (const std::string sub : {"beam"}) {
+  for (const std::string sub : {"beam", "indent"}) {
     const Outcome o = run_soft("soft " + sub + " --help");
     EXPECT_EQ(o.status, 0) << sub << "\n" << o.err;
     EXPECT_EQ(o.out.rfind("usage: hapto soft " + sub + " [flags]", 0), 0u) << o.out;
@@ -127,6 +152,15 @@ TEST(SoftCommand, EveryBadFlagIsRefusedNamingTheFlag) {
       {"soft beam --resolution 1e-6", "--resolution"},  // 10^12 cells: refused, not tried
       {"soft beam --element tet7", "--element"},
       {"soft beam --lenght 0.1", "--lenght"},
+      {"soft indent --depth 0.02", "--depth"},  // not less than R (0.01)
+      {"soft indent --depth -1e-4", "--depth"},
+      {"soft indent --indenter-radius 0", "--indenter-radius"},
+      {"soft indent --block-size 0.001", "--block-size"},  // not twice sqrt(R D)
+      {"soft indent --block-size -1", "--block-size"},
+      {"soft indent --resolution 1e-5", "--resolution"},  // hours: refused, not tried
+      {"soft indent --poisson 0.5", "--poisson"},
+      {"soft indent --youngs 1e3Pa", "--youngs"},
+      {"soft indent --radius 0.01", "--radius"},
       {"soft beam --json=1", "--json"},
       {"soft bend", "bend"},
   };
