@@ -45,8 +45,8 @@ const char* kUsage =
     "  capture         headless frames of a scene (PNG, and MP4 with ffmpeg)\n"
     "  view [SCENE]    the scene live in a window; --device pointer: the mouse moves the tool\n"
     "  passivity       largest stable and passive wall K, the bounds, PC; sweep: maps\n"
-    "  soft beam|indent   the soft-body FEM against elasticity theory: a cantilever,\n"
-    "                  Hertz indentation (--json)\n"
+    "  soft beam|indent|patch   the soft-body FEM against elasticity theory: a cantilever,\n"
+    "                  Hertz indentation, the patch test and rigid rotation (--json)\n"
     "\n"
     "Every command takes --help; commands that report figures take --json.\n";
 

@@ -4,11 +4,17 @@
 // the flag's name here, so a bad value is a bad flag (exit 2) like every other command's.
 #include "cli/soft_command.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <iostream>
 #include <limits>
+#include <numbers>
+#include <random>
 #include <utility>
+
+#include <Eigen/Geometry>
 
 #include "cli/args.hpp"
 #include "cli/json.hpp"
@@ -204,10 +210,98 @@ int soft_indent(const std::vector<std::string>& argv) {
   return 0;
 }
 
+// the goal of both measures (issue 15): at or below 1e-9 relative
+constexpr double kPatchGoal = 1e-9;
+
+struct PatchFigures {
+  double patch = 0.0, rotation = 0.0;  // the worst of the trials
+};
+
+// the tests' problems (tests/engine/soft/fem_test.cpp): jittered boxes of 30 x 24 x 18 mm,
+// cells of 6 mm for the patch and 10 mm for the rotation, a random material, a random
+// uniform strain of up to 1 %, a 90 degree turn about a random axis and a random move
+PatchFigures patch_figures(int nodes_per_element, int trials, std::mt19937& rng) {
+  const auto uniform = [&](double a, double b) {
+    return std::uniform_real_distribution<double>(a, b)(rng);
+  };
+  const auto material = [&] {
+    engine::SoftMaterialDef m;
+    m.youngs_modulus_pa = std::exp(uniform(std::log(1e3), std::log(1e6)));
+    m.poisson_ratio = uniform(0.2, 0.45);
+    return m;
+  };
+  const Eigen::Vector3d lo(0.0, 0.0, 0.0), hi(0.03, 0.024, 0.018);
+  PatchFigures worst;
+  for (int t = 0; t < trials; ++t) {
+    const engine::TetMesh mesh =
+        engine::make_jittered_box_tets(lo, hi, 0.006, 0.2, nodes_per_element, rng);
+    Eigen::Matrix3d g;
+    for (int i = 0; i < 9; ++i) g.data()[i] = 0.01 * uniform(-1.0, 1.0);
+    worst.patch = std::max(worst.patch, engine::patch_test(mesh, material(), g));
+  }
+  for (int t = 0; t < trials; ++t) {
+    const engine::TetMesh mesh =
+        engine::make_jittered_box_tets(lo, hi, 0.01, 0.2, nodes_per_element, rng);
+    Eigen::Vector3d axis, move;
+    for (int i = 0; i < 3; ++i) axis[i] = uniform(-1.0, 1.0);
+    for (int i = 0; i < 3; ++i) move[i] = uniform(-1.0, 1.0);
+    const Eigen::Matrix3d q =
+        Eigen::AngleAxisd(std::numbers::pi / 2.0, axis.normalized()).toRotationMatrix();
+    worst.rotation = std::max(worst.rotation, engine::rotation_test(mesh, material(), q, move));
+  }
+  return worst;
+}
+
+int soft_patch(const std::vector<std::string>& argv) {
+  Args args("soft patch", argv,
+            {{"--seed", "N", "the random draws' seed (default 15)"},
+             {"--trials", "N", "draws per element and test, 1..100 (default 3)"},
+             {"--json", "", "print one JSON object on stdout"}});
+  if (args.help()) {
+    std::cout << args.usage(
+        "The patch test (a uniform strain held on the boundary of a jittered box mesh is\n"
+        "reproduced inside) and rigid-rotation invariance (a body turned 90 degrees has no\n"
+        "co-rotated elastic force), on 4- and 10-node meshes with random materials; the\n"
+        "worst relative error of each. Exit 1 when either is above 1e-9.");
+    return 0;
+  }
+  const auto seed = static_cast<std::uint32_t>(args.integer("--seed", 15, 0, 4294967295LL));
+  const int trials = static_cast<int>(args.integer("--trials", 3, 1, 100));
+  std::mt19937 rng(seed);
+  const PatchFigures tet4 = patch_figures(engine::TetMesh::kLinear, trials, rng);
+  const PatchFigures tet10 = patch_figures(engine::TetMesh::kQuadratic, trials, rng);
+  const double patch = std::max(tet4.patch, tet10.patch);
+  const double rotation = std::max(tet4.rotation, tet10.rotation);
+  // a NaN fails the goal too
+  const bool met = patch <= kPatchGoal && rotation <= kPatchGoal;
+  if (args.has("--json")) {
+    Json j;
+    j.begin_object();
+    j.value("patch_max_rel_error", patch);
+    j.value("rotation_max_rel_force", rotation);
+    j.value("tet4_patch_max_rel_error", tet4.patch);
+    j.value("tet10_patch_max_rel_error", tet10.patch);
+    j.value("tet4_rotation_max_rel_force", tet4.rotation);
+    j.value("tet10_rotation_max_rel_force", tet10.rotation);
+    j.value("seed", static_cast<long long>(seed));
+    j.value("trials", trials);
+    j.end_object();
+    std::cout << j.str() << "\n";
+  } else {
+    std::printf(
+        "patch test: worst interior error %.3g relative (tet4 %.3g, tet10 %.3g)\n"
+        "rigid rotation: worst elastic force %.3g relative (tet4 %.3g, tet10 %.3g)\n"
+        "  %d draws each, seed %u; goal 1e-9: %s\n",
+        patch, tet4.patch, tet10.patch, rotation, tet4.rotation, tet10.rotation, trials, seed,
+        met ? "met" : "NOT met");
+  }
+  return met ? 0 : 1;
+}
+
 }  // namespace
 
 int run_soft_command(const std::vector<std::string>& argv) {
-  const std::string usage = "usage: hapto soft beam|indent [flags]   (--help on each)\n";
+  const std::string usage = "usage: hapto soft beam|indent|patch [flags]   (--help on each)\n";
   if (argv.empty() || argv[0] == "--help" || argv[0] == "-h") {
     std::cout << usage;
     return argv.empty() ? 2 : 0;
@@ -215,6 +309,7 @@ int run_soft_command(const std::vector<std::string>& argv) {
   const std::vector<std::string> rest(argv.begin() + 1, argv.end());
   if (argv[0] == "beam") return soft_beam(rest);
   if (argv[0] == "indent") return soft_indent(rest);
+  if (argv[0] == "patch") return soft_patch(rest);
   throw UsageError("soft: unknown subcommand '" + argv[0] + "'\n" + usage);
 }
 

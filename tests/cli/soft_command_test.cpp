@@ -9,9 +9,13 @@
 //     sqrt(R D): coarser than the defaults, to keep it under a second) has the keys;
 //     hertz_n is 4/3 E / (1 - nu^2) sqrt(R) D^(3/2) computed here, the force is within 10 %
 //     of it, and the contact radius is within a cell of sqrt(R D);
+//   - patch --json (a drawn seed) has both keys at or below 1e-9 on jittered tet4 and tet10
+//     meshes, each the worst of its element's figures; the same seed gives the same
+//     figures, another seed other meshes and other figures;
 //   - each bad flag (a negative or zero size, nu >= 0.5, a non-number, an unknown flag, a
 //     bad --element) is refused with the status other commands give a bad flag, a message
 //     naming the flag, and nothing on stdout.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -113,6 +117,32 @@ TEST(SoftCommand, IndentIsWithinTenPercentOfHertzComputedHere) {
   RecordProperty("indent_relative_error", exact(number(j, "relative_error")));
 }
 
+TEST(SoftCommand, PatchAndRotationAreAtMostOneInABillion) {
+  const auto seed = std::uniform_int_distribution<long long>(0, 4294967295LL)(rng());
+  const std::string cmd = "soft patch --json --seed " + std::to_string(seed);
+  const Outcome o = run_soft(cmd);
+  const nlohmann::json j =
+      report(o, {"patch_max_rel_error", "rotation_max_rel_force", "tet4_patch_max_rel_error",
+                 "tet10_patch_max_rel_error", "tet4_rotation_max_rel_force",
+                 "tet10_rotation_max_rel_force", "seed", "trials"});
+  const double patch = number(j, "patch_max_rel_error");
+  const double rotation = number(j, "rotation_max_rel_force");
+  EXPECT_LE(patch, 1e-9);
+  EXPECT_LE(rotation, 1e-9);
+  EXPECT_GE(patch, 0.0);
+  EXPECT_GE(rotation, 0.0);
+  EXPECT_EQ(patch, std::max(number(j, "tet4_patch_max_rel_error"),
+                            number(j, "tet10_patch_max_rel_error")));
+  EXPECT_EQ(rotation, std::max(number(j, "tet4_rotation_max_rel_force"),
+                               number(j, "tet10_rotation_max_rel_force")));
+  EXPECT_EQ(j["seed"].get<long long>(), seed);
+  EXPECT_EQ(run_soft(cmd).out, o.out);  // seeded: the same draws
+  const Outcome other = run_soft("soft patch --json --seed " + std::to_string(seed ^ 1));
+  EXPECT_NE(other.out, o.out);
+  RecordProperty("patch_max_rel_error", exact(patch));
+  RecordProperty("rotation_max_rel_force", exact(rotation));
+}
+
 TEST(SoftCommand, TheTextReportGivesEulerBernoulliAndTheElement) {
   const double l = uniform(0.05, 0.2);
   const Outcome o = run_soft("soft beam --element tet4 --length " + exact(l));
@@ -125,7 +155,7 @@ TEST(SoftCommand, TheTextReportGivesEulerBernoulliAndTheElement) {
 }
 
 TEST(SoftCommand, EachSubcommandHasHelp) {
-  for (const std::string sub : {"beam", "indent"}) {
+  for (const std::string sub : {"beam", "indent", "patch"}) {
     const Outcome o = run_soft("soft " + sub + " --help");
     EXPECT_EQ(o.status, 0) << sub << "\n" << o.err;
     EXPECT_EQ(o.out.rfind("usage: hapto soft " + sub + " [flags]", 0), 0u) << o.out;
@@ -161,6 +191,11 @@ TEST(SoftCommand, EveryBadFlagIsRefusedNamingTheFlag) {
       {"soft indent --poisson 0.5", "--poisson"},
       {"soft indent --youngs 1e3Pa", "--youngs"},
       {"soft indent --radius 0.01", "--radius"},
+      {"soft patch --seed -1", "--seed"},
+      {"soft patch --seed 4294967296", "--seed"},
+      {"soft patch --seed x", "--seed"},
+      {"soft patch --trials 0", "--trials"},
+      {"soft patch --length 1", "--length"},
       {"soft beam --json=1", "--json"},
       {"soft bend", "bend"},
   };
