@@ -8,8 +8,9 @@
 //   deformable Bullet's btDeformableMultiBodyDynamicsWorld with btDeformableLinearElasticity-
 //              Force (also co-rotated linear elasticity, from the same mu and lambda, the same
 //              Rayleigh alpha and beta), implicit (backward Euler, one Newton iteration, its
-//              Krylov solver as shipped): Bullet's best-suited solver for a linear-elastic
-//              tet body;
+//              CG as shipped, with the projection: 3.24's default Lagrange-multiplier solve
+//              does not move the nodes in implicit mode): Bullet's best-suited solver for a
+//              linear-elastic tet body;
 //   links      the classic btSoftBody in a btSoftRigidDynamicsWorld: one link per tet edge,
 //              solved by Bullet's position-based iterations. A link has no physical stiffness,
 //              only kLST in [0, 1] and the iteration count, so both are calibrated on the
@@ -17,13 +18,17 @@
 //              axis must stretch F L / (E A) (calibrate_links below).
 //
 // BM_SideBySideStep: the block of soft_bench.cpp (5 mm Kuhn cells, base fixed, gravity, a
-// hand pressing its top at 5 Hz, E = 10 kPa, nu = 0.45), one step per iteration; counters
-// per element and Bullet's products with the system matrix per step.
+// hand pressing its top at 5 Hz, E = 10 kPa, nu = 0.45), one step per iteration, for each
+// engine, for hapto on the same cells as 10-node tets, and for Bullet's CG stopped at about
+// hapto's tolerance; counters per element, products with the step matrix per step, and the
+// hand's depth after 100 steps (the same instant for all).
+// Run both under the build lock (BENCHMARKS.md, "Side by side with Bullet's soft bodies").
 // BM_Beam: a cantilever (L/H = 10, E = 100 kPa, nu = 0.3, tip load F along -z spread over the
 // end face as consistent nodal loads) against Euler-Bernoulli F L^3 / (3 E I): hapto's static
 // solve_cantilever (tet4, tet10), and each engine stepped to rest (3 s at 1 ms, alpha = 20/s,
-// near critical for the first bending mode). "tip" is the load's work-conjugate average of
-// -u_z for all of them, as in solve_cantilever. One iteration each; deterministic.
+// near critical for the first bending mode), the links also tuned to the bending answer
+// itself (to show what that costs them in tension). "tip" is the load's work-conjugate
+// average of -u_z for all of them, as in solve_cantilever. One iteration each; deterministic.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
