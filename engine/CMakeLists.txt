@@ -13,6 +13,7 @@ find_package(Threads REQUIRED)
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
 
 hapto_library(engine
+  src/geometry/height_map.cpp
   src/geometry/mass_properties.cpp
   src/geometry/mesh_bvh.cpp
   src/geometry/shapes.cpp
@@ -58,4 +59,4 @@ hapto_library(engine
   src/runtime/replay.cpp
   src/runtime/run_health.cpp)
 target_link_libraries(hapto_engine PUBLIC hapto::device hapto::core Eigen3::Eigen Threads::Threads
-                                   PRIVATE embree assimp::assimp PkgConfig::BULLET fcl)
+                                   PRIVATE hapto::png embree assimp::assimp PkgConfig::BULLET fcl)

@@ -36,7 +36,9 @@ add_library(hapto_fuzz_code STATIC
   ${PROJECT_SOURCE_DIR}/engine/src/soft/volume_mesh_tetgen.cpp
   ${PROJECT_SOURCE_DIR}/engine/src/soft/volume_mesh_text.cpp
   ${PROJECT_SOURCE_DIR}/engine/src/soft/volume_mesh_vtk.cpp
-  ${PROJECT_SOURCE_DIR}/render/src/image.cpp)
+  ${PROJECT_SOURCE_DIR}/engine/src/geometry/height_map.cpp
+  ${PROJECT_SOURCE_DIR}/core/src/png_file.cpp
+  ${PROJECT_SOURCE_DIR}/core/src/image.cpp)
 target_include_directories(hapto_fuzz_code PUBLIC ${PROJECT_SOURCE_DIR}/core/include
                                                   ${PROJECT_SOURCE_DIR}/device/include
                                                   ${PROJECT_SOURCE_DIR}/engine/include

@@ -17,7 +17,7 @@
 
 #include "hapto/core/yaml_reader.hpp"
 #include "hapto/engine/scene/texture_check.hpp"
-#include "hapto/render/png_file.hpp"
+#include "hapto/core/png_file.hpp"
 
 namespace {
 

@@ -1,16 +1,3 @@
-# hapto::png: images in memory and atomic PNG files (used by plots and frame capture)
-add_library(hapto_png STATIC src/png_file.cpp src/image.cpp)
-add_library(hapto::png ALIAS hapto_png)
-set_target_properties(hapto_png PROPERTIES EXPORT_NAME png OUTPUT_NAME hapto_png)
-target_include_directories(hapto_png PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(hapto_png PRIVATE PNG::PNG)
-hapto_warnings(hapto_png)
-install(TARGETS hapto_png EXPORT haptoTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
-install(FILES include/hapto/render/image.hpp include/hapto/render/png_file.hpp
-        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/hapto/render)
-
 # hapto::render: off-screen OpenGL rendering through EGL (no window system), frame
 # readback and PNG/MP4 output. it draws a RenderModel and knows nothing of the engine.
 # glvnd: libOpenGL + libEGL; GL entry points are loaded with eglGetProcAddress.
@@ -36,7 +23,7 @@ target_include_directories(hapto_render PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(hapto_render
-  PUBLIC hapto_png Eigen3::Eigen
+  PUBLIC hapto::png Eigen3::Eigen
   PRIVATE OpenGL::OpenGL OpenGL::EGL Threads::Threads)
 hapto_warnings(hapto_render)
 install(TARGETS hapto_render EXPORT haptoTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})

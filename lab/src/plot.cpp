@@ -20,7 +20,7 @@
 #include <stdexcept>
 #include <string_view>
 
-#include "hapto/render/png_file.hpp"
+#include "hapto/core/png_file.hpp"
 #include "plot_internal.hpp"
 
 namespace hapto::lab::plot {

@@ -18,7 +18,7 @@
 #include "hapto/engine/runtime/engine.hpp"
 #include "hapto/engine/runtime/run_health.hpp"
 #include "hapto/engine/scene/scene_device.hpp"
-#include "hapto/render/png_file.hpp"
+#include "hapto/core/png_file.hpp"
 #include "hapto/view/scene_frames.hpp"
 #include "py_device.hpp"
 #include "scene.hpp"

@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <utility>
 
-#include "hapto/render/png_file.hpp"
+#include "hapto/core/png_file.hpp"
 
 namespace hapto::render {
 

@@ -10,7 +10,7 @@
 
 #include <cmath>
 
-#include "hapto/render/png_file.hpp"
+#include "hapto/core/png_file.hpp"
 #include "tests/cli/run_hapto.hpp"
 #include "tests/scratch_dir.hpp"
 

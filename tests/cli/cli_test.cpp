@@ -18,7 +18,7 @@
 #include "hapto/engine/scene/scene_model.hpp"
 #include "hapto/render/egl_context.hpp"
 #include "hapto/render/frame_capture.hpp"
-#include "hapto/render/png_file.hpp"
+#include "hapto/core/png_file.hpp"
 #include "hapto/render/renderer.hpp"
 #include "hapto/view/scene_render.hpp"
 

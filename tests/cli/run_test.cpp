@@ -25,6 +25,7 @@
 #include <thread>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "run_hapto.hpp"
 
@@ -279,6 +280,37 @@ TEST(PassivityScene, WallSceneDrivesTheDeviceBench) {
   const Result s = run("passivity --scene " + stiff.string() + " --duration 1 --json");
   EXPECT_EQ(s.status, 1) << s.out;
   EXPECT_NE(s.out.find("\"stable\": false"), std::string::npos) << s.out;
+}
+
+}  // namespace
+
+namespace {
+
+// every scene shipped in scenes/ runs its whole script on its own device in virtual time
+// without a fault or a warning: its hand stays in the device's workspace, and no rule of
+// the guard stops the force (a new scene whose script leaves the workspace fails here);
+// its only warnings are its file's (located at the scene)
+TEST(MainJob, EveryShippedSceneRunsItsScriptWithoutAFaultOrAWarning) {
+  const fs::path out = fs::temp_directory_path() / "hapto_run_every_scene";
+  int scenes = 0;
+  for (const fs::directory_entry& e :
+       fs::directory_iterator(fs::path(HAPTO_SOURCE_DIR) / "scenes")) {
+    if (e.path().extension() != ".yaml") continue;
+    ++scenes;
+    const Result r =
+        run("run " + e.path().string() + " --no-frames --json --force --out " + out.string());
+    ASSERT_EQ(r.status, 0) << e.path() << "\n" << r.out;
+    for (const char* key : {"device_faults", "kinematic_faults", "joint_limit_faults", "non_finite",
+                            "runaway", "watchdog_events"})
+      EXPECT_EQ(json_number(r.out, key), 0.0) << e.path() << " " << key;
+    // warnings only of the scene's own file (thin_shell's open shell), none of the run
+    const nlohmann::json summary = nlohmann::json::parse(r.out.substr(0, r.out.find('\n')));
+    for (const auto& warning : summary.at("warnings"))
+      EXPECT_EQ(warning.get<std::string>().rfind(e.path().string() + ":", 0), 0u)
+          << e.path() << ": " << warning;
+  }
+  EXPECT_GE(scenes, 6);
+  fs::remove_all(out);
 }
 
 }  // namespace

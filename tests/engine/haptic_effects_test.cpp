@@ -16,10 +16,22 @@
 //     sawtooth rising at K v to max_force_n, of period max_force_n / (K v);
 //   - the passive effects (viscosity, stick-slip) seen by the passivity observer (its
 //     zero-order-hold energy of the force on the hand): never below zero over the run;
+//   - texture: the height map's gradient is the finite difference of its height, and it
+//     tiles; the shipped sine grating (assets/textures/ridges.png, 8 periods a tile) slid
+//     over at constant speed gives normal and tangential forces whose dominant spatial
+//     frequency is the grating's (within 5 %, the bound); a height map that is not
+//     a PNG is refused naming the scene file, its line and the field;
 //   - a magnet or viscosity on a dynamic body is refused naming the file and the field.
+#include <unistd.h>
+
+#include <algorithm>
 #include <cmath>
 #include <complex>
+#include <filesystem>
+#include <fstream>
 #include <functional>
+#include <memory>
+#include <random>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -29,6 +41,7 @@
 #include "hapto/engine/haptics/haptic_loop.hpp"
 #include "hapto/engine/haptics/passivity_control.hpp"
 #include "hapto/engine/scene/scene_model.hpp"
+#include "hapto/engine/scene/texture_check.hpp"
 
 namespace hapto::engine {
 namespace {
@@ -286,6 +299,101 @@ TEST(HapticEffects, ThePassivityObserverSeesThePassiveEffectsStayPassive) {
     v = Eigen::Vector3d(0.02 * w * std::cos(w * t), 0.0, landing ? -0.22 : 0.0);
   };
   EXPECT_GE(least_observed_energy(world_of(plane), rub, 1500), -1e-12);
+}
+
+TEST(HeightMap, ItsGradientIsTheFiniteDifferenceOfItsHeightAndItTiles) {
+  HeightMap m;
+  m.width = 5;
+  m.height = 3;
+  std::mt19937 rng(19);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (int i = 0; i < 15; ++i) m.h.push_back(static_cast<float>(unit(rng)));
+  std::uniform_real_distribution<double> where(-3.0, 3.0);
+  for (int i = 0; i < 200; ++i) {
+    const double u = where(rng), v = where(rng);
+    EXPECT_NEAR(m.at(u + 1.0, v - 2.0), m.at(u, v), 1e-12);  // a tile repeats
+    const double e = 1e-7;
+    const Eigen::Vector2d fd((m.at(u + e, v) - m.at(u - e, v)) / (2 * e),
+                             (m.at(u, v + e) - m.at(u, v - e)) / (2 * e));
+    // (a point within e of a cell's edge sees two slopes; skip those few)
+    const double fx = u * 5 - 0.5 - std::floor(u * 5 - 0.5),
+                 fy = v * 3 - 0.5 - std::floor(v * 3 - 0.5);
+    if (std::min({fx, 1 - fx, fy, 1 - fy}) < 1e-5) continue;
+    EXPECT_LT((m.gradient(u, v) - fd).norm(), 1e-5 * (1.0 + fd.norm())) << u << " " << v;
+  }
+  // at a pixel's centre, its own value
+  EXPECT_NEAR(m.at((2 + 0.5) / 5, (1 + 0.5) / 3), m.h[1 * 5 + 2], 1e-7);
+}
+
+// the spatial frequency [1/m] at which |DFT| of x (sampled every dx_m) peaks, mean removed
+double dominant_spatial_frequency(std::vector<double> x, double dx_m, double lo, double hi) {
+  double mean = 0.0;
+  for (double a : x) mean += a / static_cast<double>(x.size());
+  for (double& a : x) a -= mean;
+  double best_f = 0.0, best = 0.0;
+  for (double f = lo; f < hi; f += 0.5) {
+    std::complex<double> sum = 0.0;
+    for (std::size_t k = 0; k < x.size(); ++k)
+      sum += x[k] * std::polar(1.0, -2.0 * kPi * f * static_cast<double>(k) * dx_m);
+    if (std::abs(sum) > best) best = std::abs(sum), best_f = f;
+  }
+  return best_f;
+}
+
+TEST(HapticEffects, ASineGratingSlidOverGivesForceAtItsSpatialFrequency) {
+  PrimitiveDef plane;
+  plane.kind = ShapeKind::plane;
+  plane.material.stiffness_n_per_m = 2000.0;
+  TextureDef& t = plane.material.effects.texture;
+  t.height_map = std::make_shared<const HeightMap>(
+      load_height_map(std::string(HAPTO_SOURCE_DIR) + "/assets/textures/ridges.png"));
+  ASSERT_EQ(t.height_map->width, 128);
+  t.depth_m = 0.0004;
+  t.tile_u_m = 0.016;     // 8 periods a tile: a 2 mm grating, 500 per metre
+  const double v = 0.02;  // [m/s]: 10 periods in the 1 s of sliding
+  const auto path = [v](double s, Eigen::Vector3d& p, Eigen::Vector3d& vel) {
+    const bool landing = s < 0.05;  // down to 1 mm in (2 N), then slid along x
+    p = Eigen::Vector3d(landing ? 0.0 : v * (s - 0.05), 0.0, landing ? 0.01 - 0.22 * s : -0.001);
+    vel = Eigen::Vector3d(landing ? 0.0 : v, 0.0, landing ? -0.22 : 0.0);
+  };
+  std::vector<double> fz, fx;
+  int k = 0;
+  run_path(world_of(plane), path, 1050,
+           [&](const Eigen::Vector3d&, const Eigen::Vector3d&, const Eigen::Vector3d& f,
+               const HapticState& s) {
+             if (++k <= 50) return;
+             EXPECT_TRUE(s.in_contact);
+             fz.push_back(f.z());
+             fx.push_back(f.x());
+           });
+  // the relief moves the normal force by K depth / 2 = 0.4 N either way around its 2 N
+  const auto [lo, hi] = std::minmax_element(fz.begin(), fz.end());
+  EXPECT_NEAR(*hi - *lo, 2000.0 * 0.0004, 0.05);
+  const double dx = v * kTick;
+  EXPECT_NEAR(dominant_spatial_frequency(fz, dx, 50.0, 3000.0), 500.0, 0.05 * 500.0);
+  EXPECT_NEAR(dominant_spatial_frequency(fx, dx, 50.0, 3000.0), 500.0, 0.05 * 500.0);
+}
+
+TEST(HapticEffects, AHeightMapThatIsNotAPngIsRefusedAtItsField) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("hapto_height_map_" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "bumps.png") << "not a png at all";
+  const std::string scene = (dir / "t.yaml").string();
+  std::ofstream(scene) << "name: t\nobjects:\n"
+                          "  - name: floor\n    primitive: plane\n"
+                          "    haptic:\n      effects:\n        texture:\n"
+                          "          height_map: bumps.png\n          depth_m: 0.001\n";
+  try {
+    (void)load_scene(scene);
+    FAIL() << "accepted";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find(scene + ":8:23:"), std::string::npos) << what;
+    EXPECT_NE(what.find("haptic.effects.texture.height_map"), std::string::npos) << what;
+    EXPECT_NE(what.find("not a PNG"), std::string::npos) << what;
+  }
+  std::filesystem::remove_all(dir);
 }
 
 TEST(HapticEffects, AFieldOnADynamicBodyIsRefusedNamingTheField) {

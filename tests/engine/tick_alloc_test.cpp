@@ -166,6 +166,11 @@ TEST(HapticTick, AllocatesNothingWithEveryEffect) {
   mat.effects.viscosity.damping_n_s_per_m = 2.0;
   mat.effects.vibration = {120.0, 0.3};
   mat.effects.stick_slip = {400.0, 0.5};
+  HeightMap bumps;  // a 4 x 4 checker of heights
+  bumps.width = bumps.height = 4;
+  for (int i = 0; i < 16; ++i) bumps.h.push_back(((i + i / 4) % 2) ? 1.0f : 0.0f);
+  mat.effects.texture.height_map = std::make_shared<const HeightMap>(bumps);
+  mat.effects.texture.depth_m = 0.0005;
   def.meshes.push_back(
       {std::make_shared<const MeshBvh>(make_icosphere(0.05, 4, c + Eigen::Vector3d(0, 0, -0.054))),
        Eigen::Isometry3d::Identity(), mat});

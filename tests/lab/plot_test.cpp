@@ -22,7 +22,7 @@
 
 #include "hapto/lab/plot.hpp"
 #include "hapto/lab/plot_map.hpp"
-#include "hapto/render/png_file.hpp"
+#include "hapto/core/png_file.hpp"
 
 namespace hapto::image {
 // readable failure messages for pixel comparisons

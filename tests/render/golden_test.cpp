@@ -17,7 +17,7 @@
 
 #include <gtest/gtest.h>
 
-#include "hapto/render/png_file.hpp"
+#include "hapto/core/png_file.hpp"
 #include "render_test_scenes.hpp"
 
 namespace hapto::render {

@@ -32,7 +32,7 @@
 #include "hapto/render/camera.hpp"
 #include "hapto/render/egl_context.hpp"
 #include "hapto/render/frame_capture.hpp"
-#include "hapto/render/png_file.hpp"
+#include "hapto/core/png_file.hpp"
 #include "hapto/render/renderer.hpp"
 #include "hapto/view/scene_render.hpp"
 #include "tests/view/x11_client.hpp"

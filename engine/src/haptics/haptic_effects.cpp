@@ -1,6 +1,7 @@
 // haptic_effects.cpp: the effects' force laws.
 #include "hapto/engine/haptics/haptic_effects.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace hapto::engine {
@@ -17,7 +18,8 @@ double magnet_pull_n(const MagnetDef& magnet, double distance_m) noexcept {
   return magnet.max_force_n * rise;
 }
 
-Eigen::Vector3d viscous_force(const ViscosityDef& viscosity, const Eigen::Vector3d& v_rel) noexcept {
+Eigen::Vector3d viscous_force(const ViscosityDef& viscosity,
+                              const Eigen::Vector3d& v_rel) noexcept {
   return -viscosity.damping_n_s_per_m * v_rel;
 }
 
@@ -27,7 +29,8 @@ Eigen::Vector3d vibration_force(const VibrationDef& vibration, double t_s,
 }
 
 Eigen::Vector3d stick_slip_force(const StickSlipDef& def, StickSlipState& state,
-                                 const Eigen::Vector3d& p_W, const Eigen::Vector3d& normal) noexcept {
+                                 const Eigen::Vector3d& p_W,
+                                 const Eigen::Vector3d& normal) noexcept {
   if (!state.stuck) {
     state.stuck = true;
     state.anchor_W = p_W;
@@ -41,6 +44,27 @@ Eigen::Vector3d stick_slip_force(const StickSlipDef& def, StickSlipState& state,
     return Eigen::Vector3d::Zero();
   }
   return f;
+}
+
+Eigen::Vector3d texture_force(const TextureDef& texture, double stiffness_n_per_m,
+                              const Eigen::Isometry3d& X_WO, const Eigen::Vector3d& p_W,
+                              const Eigen::Vector3d& normal, double penetration_m) noexcept {
+  if (!texture.height_map) return Eigen::Vector3d::Zero();
+  // the projection plane's axes in the object's frame
+  const int a = texture.projection == TextureProjection::yz ? 1 : 0;
+  const int b = texture.projection == TextureProjection::xy ? 1 : 2;
+  const Eigen::Vector3d p_O = X_WO.inverse() * p_W;
+  const double u = p_O[a] / texture.tile_u_m, v = p_O[b] / texture.tile_v_m;
+  const HeightMap& map = *texture.height_map;
+  const double z = std::max(texture.depth_m * (map.at(u, v) - 0.5), -penetration_m);
+  // the relief's slope [m/m] in the object's frame, then the world's, in the tangent plane
+  const Eigen::Vector2d dh = map.gradient(u, v);
+  Eigen::Vector3d grad_O = Eigen::Vector3d::Zero();
+  grad_O[a] = texture.depth_m * dh.x() / texture.tile_u_m;
+  grad_O[b] = texture.depth_m * dh.y() / texture.tile_v_m;
+  Eigen::Vector3d grad_W = X_WO.linear() * grad_O;
+  grad_W -= grad_W.dot(normal) * normal;
+  return stiffness_n_per_m * (z * normal - penetration_m * grad_W);
 }
 
 }  // namespace hapto::engine

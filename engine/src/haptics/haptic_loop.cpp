@@ -167,9 +167,14 @@ void HapticLoop::effects(TickData& k) noexcept {
     const bool touched = proxy_.in_contact && k.contact.object == object;
     if (touched) {
       // on the contact: its reaction reaches the touched body with the rest of it
-      if (e.has_vibration()) k.contact.force += vibration_force(e.vibration, k.sample.t, k.contact.normal);
+      if (e.has_vibration())
+        k.contact.force += vibration_force(e.vibration, k.sample.t, k.contact.normal);
       if (e.has_stick_slip())
         k.contact.force += stick_slip_force(e.stick_slip, stick, proxy_.position, k.contact.normal);
+      if (e.has_texture())
+        k.contact.force +=
+            texture_force(e.texture, world_.material(object).stiffness_n_per_m, world_.pose(object),
+                          proxy_.position, k.contact.normal, k.contact.penetration);
     } else {
       release(stick);
     }
@@ -180,7 +185,8 @@ void HapticLoop::effects(TickData& k) noexcept {
     if (e.has_magnet() && !touched && world_.enabled(object)) {
       const WorldClosest c = world_.closest_object(object, proxy_.position, e.magnet.range_m);
       if (c.found && c.object == object && c.distance > 0.0)
-        k.field_force += magnet_pull_n(e.magnet, c.distance) * (c.point - proxy_.position) / c.distance;
+        k.field_force +=
+            magnet_pull_n(e.magnet, c.distance) * (c.point - proxy_.position) / c.distance;
     }
   }
 }

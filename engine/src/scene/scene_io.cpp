@@ -69,7 +69,7 @@ Eigen::Isometry3d read_pose(MapReader& o) {
 }
 
 // haptic.effects: each effect a map of its own, every value bounded (effects_def.hpp)
-EffectsDef read_effects(MapReader e) {
+EffectsDef read_effects(MapReader e, ObjectDef& obj) {
   EffectsDef fx;
   if (e.has("magnet")) {
     MapReader m = e.child("magnet");
@@ -95,13 +95,30 @@ EffectsDef read_effects(MapReader e) {
     fx.stick_slip.max_force_n = t.number("max_force_n", 0.0, 50.0, "N");
     t.finish();
   }
+  if (e.has("texture")) {
+    MapReader t = e.child("texture");
+    obj.height_map = t.text("height_map");
+    obj.height_map_at = where(t, "height_map");
+    fx.texture.depth_m = t.number("depth_m", 1e-6, 0.01, "m");
+    if (t.has("tile_m")) {
+      const std::vector<double> tile = t.numbers("tile_m", 1e-4, 1.0, "m");
+      if (tile.size() != 2) t.fail("tile_m", "needs two sizes [u, v]");
+      fx.texture.tile_u_m = tile[0];
+      fx.texture.tile_v_m = tile[1];
+    }
+    const std::string plane = t.choice_or("projection", "xy", {"xy", "xz", "yz"});
+    fx.texture.projection = plane == "xy"   ? TextureProjection::xy
+                            : plane == "xz" ? TextureProjection::xz
+                                            : TextureProjection::yz;
+    t.finish();
+  }
   e.finish();
   return fx;
 }
 
-Material read_material(MapReader m, bool& enabled) {
+Material read_material(MapReader m, ObjectDef& obj) {
   Material mat;
-  enabled = m.boolean_or("enabled", true);
+  obj.haptic = m.boolean_or("enabled", true);
   mat.stiffness_n_per_m =
       m.number_or("stiffness_n_per_m", mat.stiffness_n_per_m, 0.0, kStiffness, "N/m");
   mat.damping_n_s_per_m = m.number_or("damping_n_s_per_m", 0.0, 0.0, 1e4, "N s/m");
@@ -113,7 +130,7 @@ Material read_material(MapReader m, bool& enabled) {
   mat.force_shading = m.boolean_or("force_shading", false);
   mat.two_sided = m.choice_or("faces", "both", {"both", "front"}) == "both";
   mat.surface = m.boolean_or("surface", true);
-  if (m.has("effects")) mat.effects = read_effects(m.child("effects"));
+  if (m.has("effects")) mat.effects = read_effects(m.child("effects"), obj);
   m.finish();
   return mat;
 }
@@ -154,7 +171,7 @@ void read_object(MapReader o, ObjectDef& obj, std::vector<std::string>& warnings
   }
   obj.X_WO = read_pose(o);
   obj.haptic = true;
-  if (o.has("haptic")) obj.material = read_material(o.child("haptic"), obj.haptic);
+  if (o.has("haptic")) obj.material = read_material(o.child("haptic"), obj);
   if (o.has("display")) {
     MapReader d = o.child("display");
     read_color(d, obj.display.color, warnings);
@@ -187,9 +204,11 @@ void read_object(MapReader o, ObjectDef& obj, std::vector<std::string>& warnings
       b.fail("", "a plane cannot be a dynamic body (it has no volume): leave out body");
     }
     // a field's reaction is not yet pushed onto a moving body: refused, not dropped
-    if (obj.body.dynamic && (obj.material.effects.has_magnet() || obj.material.effects.has_viscosity())) {
-      b.fail("", "a magnet or viscosity effect on a dynamic body is not supported (its reaction "
-                 "would not reach the body): put it on a static object");
+    if (obj.body.dynamic &&
+        (obj.material.effects.has_magnet() || obj.material.effects.has_viscosity())) {
+      b.fail("",
+             "a magnet or viscosity effect on a dynamic body is not supported (its reaction "
+             "would not reach the body): put it on a static object");
     }
     b.finish();
   }

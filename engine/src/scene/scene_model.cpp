@@ -206,6 +206,19 @@ void check_texture(const SceneDef& def, const ObjectDef& obj) {
   }
 }
 
+// the material the hand feels: the object's, its texture effect's height map decoded
+Material haptic_material(const SceneDef& def, const ObjectDef& obj) {
+  Material m = obj.material;
+  if (obj.height_map.empty()) return m;
+  const std::string path = resolve_asset(def, obj.height_map, obj.height_map_at);
+  try {
+    m.effects.texture.height_map = std::make_shared<const HeightMap>(load_height_map(path));
+  } catch (const InputError& e) {
+    throw located(obj.height_map_at, obj.name + ": height map: " + e.what());
+  }
+  return m;
+}
+
 // a file or generated object's mesh, its display mesh loaded to check it, both charged to
 // the scene's triangles; its cleaning report, open-edge warning and body checked
 TriangleMesh load_object_mesh(SceneModel& model, const ObjectDef& obj, SceneObjectInfo& info,
@@ -253,7 +266,7 @@ SceneModel compile_scene(const SceneDef& def) {
         auto bvh = std::make_shared<const MeshBvh>(mesh);
         info.bvh_build_ms = bvh->build_ms();
         info.world_index = static_cast<int>(wd.meshes.size());
-        wd.meshes.push_back({bvh, obj.X_WO, obj.material});
+        wd.meshes.push_back({bvh, obj.X_WO, haptic_material(def, obj)});
       }
     }
     model.objects.push_back(info);
@@ -263,7 +276,7 @@ SceneModel compile_scene(const SceneDef& def) {
     if (obj.source != ObjectDef::Source::primitive || !obj.haptic) continue;
     PrimitiveDef p = obj.primitive;
     p.X_WS = obj.X_WO;
-    p.material = obj.material;
+    p.material = haptic_material(def, obj);
     model.objects[i].world_index = static_cast<int>(wd.meshes.size() + wd.primitives.size());
     wd.primitives.push_back(p);
   }

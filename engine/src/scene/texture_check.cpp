@@ -1,4 +1,4 @@
-// texture_check.cpp: a PNG's IHDR read and checked before anything is decoded.
+// texture_check.cpp: a PNG's IHDR read and checked before anything is decoded; height maps.
 #include "hapto/engine/scene/texture_check.hpp"
 
 #include <array>
@@ -6,6 +6,7 @@
 #include <cstring>
 
 #include "hapto/core/input_files.hpp"
+#include "hapto/core/png_file.hpp"
 
 namespace hapto::engine {
 
@@ -42,6 +43,17 @@ TextureSize read_texture_header(const std::string& path) {
                          " pixels a side");
   }
   return {static_cast<int>(w), static_cast<int>(ht)};
+}
+
+HeightMap load_height_map(const std::string& path) {
+  (void)read_texture_header(path);  // before anything is decoded
+  image::Image img;
+  try {
+    img = image::read_png(path);
+  } catch (const std::exception& e) {
+    throw InputError(path, 0, 0, "", e.what());
+  }
+  return height_map_from_rgb(img.width, img.height, img.rgb);
 }
 
 }  // namespace hapto::engine

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "hapto/render/image.hpp"
+#include "hapto/core/image.hpp"
 
 namespace hapto::lab::plot {
 
@@ -62,7 +62,7 @@ PlotFrame layout_plot(const PlotDef& def);
 Image render_line_plot(const PlotDef& def);
 
 // writes def to path (a PNG) and to path with the extension .svg (the same plot, vector),
-// each atomically (see write_png in hapto/render/png_file.hpp): a failed write throws
+// each atomically (see write_png in hapto/core/png_file.hpp): a failed write throws
 // std::runtime_error naming the file and leaves any existing file there intact.
 void write_line_plot_png(const std::string& path, const PlotDef& def);
 

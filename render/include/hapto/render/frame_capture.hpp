@@ -10,7 +10,7 @@
 #include <optional>
 
 #include "hapto/render/egl_context.hpp"
-#include "hapto/render/image.hpp"
+#include "hapto/core/image.hpp"
 #include "hapto/render/render_target.hpp"
 
 namespace hapto::render {

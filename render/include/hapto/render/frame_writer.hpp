@@ -14,7 +14,7 @@
 #include <string>
 #include <thread>
 
-#include "hapto/render/image.hpp"
+#include "hapto/core/image.hpp"
 
 namespace hapto::render {
 

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include "hapto/engine/geometry/effects_def.hpp"
 
@@ -19,6 +20,13 @@ Eigen::Vector3d viscous_force(const ViscosityDef& viscosity, const Eigen::Vector
 Eigen::Vector3d vibration_force(const VibrationDef& vibration, double t_s,
                                 const Eigen::Vector3d& normal) noexcept;
 
+// in contact with an object of stiffness K at pose X_WO, the proxy on its surface at p_W
+// with normal n, the hand penetration_m in: the relief's K z n - K d grad_t z, z clamped
+// at -d so that the total normal force never pulls (effects_def.hpp, TextureDef)
+Eigen::Vector3d texture_force(const TextureDef& texture, double stiffness_n_per_m,
+                              const Eigen::Isometry3d& X_WO, const Eigen::Vector3d& p_W,
+                              const Eigen::Vector3d& normal, double penetration_m) noexcept;
+
 struct StickSlipState {
   bool stuck = false;  // an anchor is held (false out of contact)
   Eigen::Vector3d anchor_W = Eigen::Vector3d::Zero();
@@ -27,7 +35,8 @@ struct StickSlipState {
 // in contact at p_W with surface normal n: the tangential spring to the anchor, which
 // slips to p_W when its force would exceed max_force_n; out of contact, call release()
 Eigen::Vector3d stick_slip_force(const StickSlipDef& def, StickSlipState& state,
-                                 const Eigen::Vector3d& p_W, const Eigen::Vector3d& normal) noexcept;
+                                 const Eigen::Vector3d& p_W,
+                                 const Eigen::Vector3d& normal) noexcept;
 inline void release(StickSlipState& state) noexcept { state.stuck = false; }
 
 }  // namespace hapto::engine

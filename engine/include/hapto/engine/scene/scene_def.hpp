@@ -76,6 +76,10 @@ struct ObjectDef {
   PrimitiveDef primitive;       // kind and sizes; its pose is X_WO below
   Eigen::Isometry3d X_WO = Eigen::Isometry3d::Identity();
   Material material;
+  // a texture effect's height map (haptic.effects.texture.height_map): a PNG under the asset
+  // root, decoded by compile_scene into material.effects.texture.height_map
+  std::string height_map;
+  SourceLocation height_map_at;
   bool haptic = true;  // felt by the hand
   DisplayDef display;
   BodyDef body;

@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <string>
 
+#include "hapto/engine/geometry/height_map.hpp"
 #include "hapto/engine/scene/scene_def.hpp"
 
 namespace hapto::engine {
@@ -32,5 +33,9 @@ TextureSize read_texture_header(const std::string& path);
 // MeshCleanReport::texture); InputError located at the object's field
 void check_object_texture(const SceneDef& scene, const ObjectDef& obj,
                           const std::string& asset_texture);
+
+// a texture effect's height map: the PNG at path checked as read_texture_header does, then
+// decoded (its luminance); InputError naming the path when either fails
+HeightMap load_height_map(const std::string& path);
 
 }  // namespace hapto::engine

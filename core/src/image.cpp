@@ -5,8 +5,8 @@
 
 #include <png.h>
 
-#include "hapto/render/image.hpp"
-#include "hapto/render/png_file.hpp"
+#include "hapto/core/image.hpp"
+#include "hapto/core/png_file.hpp"
 
 namespace hapto::image {
 

@@ -1,4 +1,4 @@
-#include "hapto/render/png_file.hpp"
+#include "hapto/core/png_file.hpp"
 
 #include <string>
 

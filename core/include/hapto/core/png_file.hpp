@@ -2,7 +2,7 @@
 // png_file.hpp: atomic PNG output for images (libpng 1.6), and reading them back.
 #include <string>
 
-#include "hapto/render/image.hpp"
+#include "hapto/core/image.hpp"
 
 namespace hapto::image {
 
