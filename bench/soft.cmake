@@ -13,4 +13,4 @@ hapto_warnings(bench_soft_bullet)
 # GCC 12 reports Bullet's own inlined headers (btAlignedObjectArray, btReducedVector) as
 # maybe uninitialized in this file; nothing of hapto's is
 set_source_files_properties(${CMAKE_CURRENT_LIST_DIR}/soft_bullet_bench.cpp
-                            PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
+                            PROPERTIES COMPILE_OPTIONS "$<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>")
