@@ -15,9 +15,9 @@
 #include <stdexcept>
 #include <string>
 
+#include "hapto/core/png_file.hpp"
 #include "hapto/core/yaml_reader.hpp"
 #include "hapto/engine/scene/texture_check.hpp"
-#include "hapto/core/png_file.hpp"
 
 namespace {
 

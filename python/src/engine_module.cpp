@@ -13,12 +13,12 @@
 
 #include "bindings.hpp"
 #include "hapto/core/errors.hpp"
+#include "hapto/core/png_file.hpp"
 #include "hapto/device/device_spec.hpp"
 #include "hapto/device/kinematic_device.hpp"
 #include "hapto/engine/runtime/engine.hpp"
 #include "hapto/engine/runtime/run_health.hpp"
 #include "hapto/engine/scene/scene_device.hpp"
-#include "hapto/core/png_file.hpp"
 #include "hapto/view/scene_frames.hpp"
 #include "py_device.hpp"
 #include "scene.hpp"

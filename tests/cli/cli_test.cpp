@@ -14,11 +14,11 @@
 
 #include "run_hapto.hpp"
 
+#include "hapto/core/png_file.hpp"
 #include "hapto/core/yaml_reader.hpp"
 #include "hapto/engine/scene/scene_model.hpp"
 #include "hapto/render/egl_context.hpp"
 #include "hapto/render/frame_capture.hpp"
-#include "hapto/core/png_file.hpp"
 #include "hapto/render/renderer.hpp"
 #include "hapto/view/scene_render.hpp"
 

@@ -20,9 +20,9 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include "hapto/core/png_file.hpp"
 #include "hapto/lab/plot.hpp"
 #include "hapto/lab/plot_map.hpp"
-#include "hapto/core/png_file.hpp"
 
 namespace hapto::image {
 // readable failure messages for pixel comparisons

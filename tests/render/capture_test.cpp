@@ -10,8 +10,8 @@
 
 #include <gtest/gtest.h>
 
-#include "hapto/render/frame_writer.hpp"
 #include "hapto/core/png_file.hpp"
+#include "hapto/render/frame_writer.hpp"
 #include "hapto/render/video.hpp"
 #include "render_test_scenes.hpp"
 

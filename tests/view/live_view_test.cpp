@@ -27,12 +27,12 @@
 #include <thread>
 #include <vector>
 
+#include "hapto/core/png_file.hpp"
 #include "hapto/engine/haptics/recording.hpp"
 #include "hapto/engine/scene/scene_model.hpp"
 #include "hapto/render/camera.hpp"
 #include "hapto/render/egl_context.hpp"
 #include "hapto/render/frame_capture.hpp"
-#include "hapto/core/png_file.hpp"
 #include "hapto/render/renderer.hpp"
 #include "hapto/view/scene_render.hpp"
 #include "tests/view/x11_client.hpp"

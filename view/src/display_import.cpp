@@ -7,10 +7,10 @@
 #include <assimp/Importer.hpp>
 #include <stdexcept>
 
+#include "hapto/core/png_file.hpp"
 #include "hapto/core/yaml_reader.hpp"
 #include "hapto/engine/scene/asset_files.hpp"
 #include "hapto/engine/scene/texture_check.hpp"
-#include "hapto/core/png_file.hpp"
 
 namespace hapto::view {
 

@@ -18,9 +18,9 @@
 
 #include "hapto/core/clock.hpp"
 #include "hapto/core/output_files.hpp"
+#include "hapto/core/png_file.hpp"
 #include "hapto/core/triple_buffer.hpp"
 #include "hapto/render/egl_context.hpp"
-#include "hapto/core/png_file.hpp"
 #include "hapto/render/renderer.hpp"
 #include "hapto/render/window_output.hpp"
 #include "hapto/view/scene_frames.hpp"

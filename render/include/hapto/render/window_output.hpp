@@ -9,8 +9,8 @@
 
 #include <cstdint>
 
-#include "hapto/render/egl_context.hpp"
 #include "hapto/core/image.hpp"
+#include "hapto/render/egl_context.hpp"
 #include "hapto/render/render_target.hpp"
 
 namespace hapto::render {

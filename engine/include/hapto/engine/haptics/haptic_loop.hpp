@@ -246,12 +246,12 @@ class HapticLoop {
   double t_last_served_ = -1.0;  // device time of the latest valid sample [s]
   double t_latest_ = 0.0;        // device time of the latest sample read [s]
   Eigen::Vector3d last_p_D_ = Eigen::Vector3d::Zero();  // the last pose the device gave [m]
-  double ramp_start_ = -1.0;          // device time the force last began to fade in [s]
-  double last_force_t_ = -1.0;        // device time of the last tick that sent force [s]
-  std::vector<char> inside_;          // per object: the hand is inside, its force is off
-  std::vector<char> started_inside_;  // per object: inside_ was ever set
-  int inside_count_ = 0;              // objects in inside_
-  std::vector<int> effect_objects_;   // the objects whose material has an effect
+  double ramp_start_ = -1.0;                // device time the force last began to fade in [s]
+  double last_force_t_ = -1.0;              // device time of the last tick that sent force [s]
+  std::vector<char> inside_;                // per object: the hand is inside, its force is off
+  std::vector<char> started_inside_;        // per object: inside_ was ever set
+  int inside_count_ = 0;                    // objects in inside_
+  std::vector<int> effect_objects_;         // the objects whose material has an effect
   std::vector<StickSlipState> stick_slip_;  // per object
   double last_tick_wall_ = -1.0;
   double disabled_until_ = -1.0;  // watchdog hold [device time]
