@@ -46,7 +46,8 @@ const char* kUsage =
     "  view [SCENE]    the scene live in a window; --device pointer: the mouse moves the tool\n"
     "  passivity       largest stable and passive wall K, the bounds, PC; sweep: maps\n"
     "  soft beam|indent|patch   the soft-body FEM against elasticity theory: a cantilever,\n"
-    "                  Hertz indentation, the patch test and rigid rotation (--json)\n"
+    "                  Hertz indentation, the patch test and rigid rotation (--json);\n"
+    "                  soft convergence: the beam's error against the cell size, plotted\n"
     "\n"
     "Every command takes --help; commands that report figures take --json.\n";
 

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <limits>
 #include <numbers>
@@ -18,8 +19,10 @@
 
 #include "cli/args.hpp"
 #include "cli/json.hpp"
+#include "cli/report_files.hpp"
 #include "hapto/core/errors.hpp"
 #include "hapto/engine/soft/soft_validation.hpp"
+#include "hapto/lab/plot.hpp"
 
 namespace hapto::cli {
 
@@ -298,6 +301,83 @@ int soft_patch(const std::vector<std::string>& argv) {
   return met ? 0 : 1;
 }
 
+// the cells per height of the convergence figure: "1,2,3" (each 1..8, at least two)
+std::vector<int> cells_list(const Args& args) {
+  const std::string text = args.text("--cells", "1,2,3,4,6");
+  std::vector<int> cells;
+  for (std::size_t from = 0;;) {
+    const std::size_t comma = text.find(',', from);
+    const std::string part = text.substr(from, comma == std::string::npos ? comma : comma - from);
+    cells.push_back(static_cast<int>(parse_integer("--cells", part, 1, 8)));
+    if (comma == std::string::npos) break;
+    from = comma + 1;
+  }
+  if (cells.size() < 2)
+    throw UsageError("--cells: expected at least two counts, got '" + text + "'");
+  return cells;
+}
+
+int soft_convergence(const std::vector<std::string>& argv) {
+  Args args("soft convergence", argv,
+            {{"--cells", "N1,N2,...", "cells per beam height, each 1..8 (default 1,2,3,4,6)"},
+             {"--out", "DIR", "where soft_convergence.png/.svg go (default hapto-out/soft)"},
+             kForceFlag,
+             {"--json", "", "print one JSON object on stdout"}});
+  if (args.help()) {
+    std::cout << args.usage(
+        "The beam of `hapto soft beam` at its defaults (L/H = 10, nu = 0.3) with H / N cells\n"
+        "for each N, in 4- and 10-node tets: |relative error| against Euler-Bernoulli over\n"
+        "N, log-log, as DIR/soft_convergence.png (docs/soft.md). Takes about 30 s.");
+    return 0;
+  }
+  const std::vector<int> cells = cells_list(args);
+  const std::filesystem::path out =
+      prepare_out_dir(args, "hapto-out/soft", {"soft_convergence.png", "soft_convergence.svg"});
+  const engine::BeamDef base;
+  std::vector<double> log_n, log_tet4, log_tet10, tet4, tet10;
+  for (int n : cells) {
+    engine::BeamDef def = base;
+    def.resolution_m = base.height_m / n;
+    def.nodes_per_element = engine::TetMesh::kLinear;
+    tet4.push_back(engine::solve_cantilever(def).relative_error);
+    def.nodes_per_element = engine::TetMesh::kQuadratic;
+    tet10.push_back(engine::solve_cantilever(def).relative_error);
+    log_n.push_back(std::log10(n));
+    log_tet4.push_back(std::log10(std::abs(tet4.back())));
+    log_tet10.push_back(std::log10(std::abs(tet10.back())));
+  }
+  lab::plot::PlotDef plot;
+  plot.title = "Cantilever L/H = 10, nu = 0.3: error against Euler-Bernoulli";
+  plot.x_label = "log10 (cells per height)";
+  plot.y_label = "log10 |relative error|";
+  plot.series = {{"tet4", log_n, log_tet4, {200, 30, 30}, false},
+                 {"tet10", log_n, log_tet10, {30, 90, 200}, false}};
+  const std::string png = (out / "soft_convergence.png").string();
+  lab::plot::write_line_plot_png(png, plot);
+  if (args.has("--json")) {
+    Json j;
+    j.begin_object();
+    j.begin_array("cells_per_height");
+    for (int n : cells) j.value(nullptr, n);
+    j.end_array();
+    j.begin_array("tet4_relative_error");
+    for (double e : tet4) j.value(nullptr, e);
+    j.end_array();
+    j.begin_array("tet10_relative_error");
+    for (double e : tet10) j.value(nullptr, e);
+    j.end_array();
+    j.value("png", png);
+    j.end_object();
+    std::cout << j.str() << "\n";
+  } else {
+    std::printf("cells per H   tet4 error   tet10 error\n");
+    for (std::size_t k = 0; k < cells.size(); ++k)
+      std::printf("%11d   %+9.3f %%   %+10.4f %%\n", cells[k], 100.0 * tet4[k], 100.0 * tet10[k]);
+    std::printf("plot: %s\n", png.c_str());
+  }
+  return 0;
+}
+
 }  // namespace
 
 int run_soft_command(const std::vector<std::string>& argv) {
@@ -310,6 +390,7 @@ int run_soft_command(const std::vector<std::string>& argv) {
   if (argv[0] == "beam") return soft_beam(rest);
   if (argv[0] == "indent") return soft_indent(rest);
   if (argv[0] == "patch") return soft_patch(rest);
+  if (argv[0] == "convergence") return soft_convergence(rest);
   throw UsageError("soft: unknown subcommand '" + argv[0] + "'\n" + usage);
 }
 

@@ -12,6 +12,9 @@
 //   - patch --json (a drawn seed) has both keys at or below 1e-9 on jittered tet4 and tet10
 //     meshes, each the worst of its element's figures; the same seed gives the same
 //     figures, another seed other meshes and other figures;
+//   - convergence --cells 1,2 --json writes a real PNG and reports the same errors as
+//     `soft beam --resolution H/N` for each element; the tet4 error falls with N, and the
+//     tet10 error is below the tet4 one at each N;
 //   - each bad flag (a negative or zero size, nu >= 0.5, a non-number, an unknown flag, a
 //     bad --element) is refused with the status other commands give a bad flag, a message
 //     naming the flag, and nothing on stdout.
@@ -143,6 +146,34 @@ TEST(SoftCommand, PatchAndRotationAreAtMostOneInABillion) {
   RecordProperty("rotation_max_rel_force", exact(rotation));
 }
 
+TEST(SoftCommand, ConvergencePlotsWhatTheBeamCommandGives) {
+  const hapto_test::ScratchDir dir("soft_convergence");
+  const Outcome o = run_soft("soft convergence --cells 1,2 --json --out " + dir.path.string());
+  const nlohmann::json j =
+      report(o, {"cells_per_height", "tet4_relative_error", "tet10_relative_error", "png"});
+  ASSERT_EQ(j["cells_per_height"], nlohmann::json::array({1, 2}));
+  const std::string png = hapto_test::read_whole_file(dir.path / "soft_convergence.png");
+  ASSERT_GT(png.size(), 1000u);
+  EXPECT_EQ(png.substr(1, 3), "PNG");
+  EXPECT_TRUE(std::filesystem::exists(dir.path / "soft_convergence.svg"));
+  for (std::size_t k = 0; k < 2; ++k) {
+    const int n = static_cast<int>(k) + 1;
+    for (const char* element : {"tet4", "tet10"}) {
+      const nlohmann::json beam =
+          report(run_soft("soft beam --json --element " + std::string(element) + " --resolution " +
+                          exact(0.01 / n)),
+                 {"relative_error"});
+      EXPECT_EQ(number(beam, "relative_error"),
+                j[std::string(element) + "_relative_error"][k].get<double>())
+          << element << " N " << n;
+    }
+    EXPECT_LT(std::abs(j["tet10_relative_error"][k].get<double>()),
+              std::abs(j["tet4_relative_error"][k].get<double>()));
+  }
+  EXPECT_LT(std::abs(j["tet4_relative_error"][1].get<double>()),
+            std::abs(j["tet4_relative_error"][0].get<double>()));
+}
+
 TEST(SoftCommand, TheTextReportGivesEulerBernoulliAndTheElement) {
   const double l = uniform(0.05, 0.2);
   const Outcome o = run_soft("soft beam --element tet4 --length " + exact(l));
@@ -155,7 +186,7 @@ TEST(SoftCommand, TheTextReportGivesEulerBernoulliAndTheElement) {
 }
 
 TEST(SoftCommand, EachSubcommandHasHelp) {
-  for (const std::string sub : {"beam", "indent", "patch"}) {
+  for (const std::string sub : {"beam", "indent", "patch", "convergence"}) {
     const Outcome o = run_soft("soft " + sub + " --help");
     EXPECT_EQ(o.status, 0) << sub << "\n" << o.err;
     EXPECT_EQ(o.out.rfind("usage: hapto soft " + sub + " [flags]", 0), 0u) << o.out;
@@ -196,6 +227,10 @@ TEST(SoftCommand, EveryBadFlagIsRefusedNamingTheFlag) {
       {"soft patch --seed x", "--seed"},
       {"soft patch --trials 0", "--trials"},
       {"soft patch --length 1", "--length"},
+      {"soft convergence --cells 0,1", "--cells"},
+      {"soft convergence --cells 2", "--cells"},
+      {"soft convergence --cells 1,,2", "--cells"},
+      {"soft convergence --cells 1,9", "--cells"},
       {"soft beam --json=1", "--json"},
       {"soft bend", "bend"},
   };
