@@ -2,6 +2,7 @@
 // library's validation problem (engine/soft/soft_validation.hpp) and prints what it returns.
 // The library checks the values: its InputError names the field, which is turned back into
 // the flag's name here, so a bad value is a bad flag (exit 2) like every other command's.
+// `hapto soft convergence` runs the beam over cell sizes and plots the error (lab's plot).
 #include "cli/soft_command.hpp"
 
 #include <algorithm>

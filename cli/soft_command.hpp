@@ -1,5 +1,5 @@
-// soft_command.hpp: `hapto soft beam|indent|patch`, the soft-body FEM against elasticity
-// theory (engine/soft/soft_validation.hpp, docs/soft.md, issue 15).
+// soft_command.hpp: `hapto soft beam|indent|patch|convergence`, the soft-body FEM against
+// elasticity theory (engine/soft/soft_validation.hpp, docs/soft.md, docs/cli.md, issue 15).
 #pragma once
 
 #include <string>
