@@ -52,6 +52,8 @@ hapto_library(engine
   src/scene/scene_io.cpp
   src/scene/scene_check.cpp
   src/scene/scene_model.cpp
+  src/scene/scene_soft.cpp
+  src/scene/scene_soft_io.cpp
   src/scene/scene_textures.cpp
   src/scene/texture_check.cpp
   src/runtime/engine.cpp

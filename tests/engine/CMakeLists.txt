@@ -38,3 +38,6 @@ hapto_test(soft_tests hapto::engine
 
 # volume meshes other tools wrote (TetGen, and meshio's gmsh, VTK and TetGen writers)
 hapto_test(volume_mesh_tests hapto::engine soft/volume_mesh_file_test.cpp)
+
+# soft: in scene files, compiled into soft bodies
+hapto_test(scene_soft_tests hapto::engine scene_soft_test.cpp)

@@ -6,6 +6,7 @@
 #include "hapto/core/yaml_reader.hpp"
 #include "hapto/device/device_spec.hpp"
 #include "hapto/engine/scene/scene_def.hpp"
+#include "hapto/engine/scene/soft_object_def.hpp"
 
 namespace hapto::engine {
 
@@ -212,6 +213,7 @@ void read_object(MapReader o, ObjectDef& obj, std::vector<std::string>& warnings
     }
     b.finish();
   }
+  if (o.has("soft")) read_soft_object(o, obj);  // scene_soft_io.cpp
   o.finish();
 }
 

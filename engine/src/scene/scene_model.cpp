@@ -291,6 +291,7 @@ SceneModel compile_scene(const SceneDef& def) {
   warn_bodies(model);
   wd.walls = def.walls;
   model.haptic_model = std::make_shared<const HapticModel>(std::move(wd));
+  model.soft = compile_soft_objects(model);  // scene_soft.cpp
   return model;
 }
 

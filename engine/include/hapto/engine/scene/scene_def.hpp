@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstddef>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -64,6 +65,8 @@ constexpr std::size_t generated_triangles(const GeneratedMeshDef& def) {
 // (docs/scenes.md: about 200 bytes each in `hapto run`, so about 1.2 GB at the budget)
 inline constexpr std::size_t kMaxSceneTriangles = 6'000'000;
 
+struct SoftObjectDef;  // soft_object_def.hpp
+
 struct ObjectDef {
   std::string name;
   enum class Source { mesh, generated, primitive } source = Source::primitive;
@@ -83,6 +86,7 @@ struct ObjectDef {
   bool haptic = true;  // felt by the hand
   DisplayDef display;
   BodyDef body;
+  std::shared_ptr<const SoftObjectDef> soft;  // a deformable body (soft:), or none
 };
 
 struct CameraDef {

@@ -16,6 +16,7 @@
 #include "hapto/engine/haptics/haptic_world.hpp"
 #include "hapto/engine/scene/mesh_import.hpp"
 #include "hapto/engine/scene/scene_def.hpp"
+#include "hapto/engine/scene/scene_soft.hpp"
 
 namespace hapto::engine {
 
@@ -32,6 +33,7 @@ struct SceneModel {
   std::shared_ptr<const HapticModel> haptic_model;
   std::vector<SceneObjectInfo> objects;  // as in def.objects
   std::vector<std::string> warnings;     // FILE:LINE:COLUMN: message
+  std::vector<std::shared_ptr<const SoftObjectModel>> soft;  // the soft objects (scene_soft.hpp)
 };
 
 // the mesh of an object that is a file or generated, in its own frame [m]
