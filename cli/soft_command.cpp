@@ -93,11 +93,13 @@ int soft_beam(const std::vector<std::string>& argv) {
     const double cells =
         std::ceil(def.length_m / h) * std::ceil(def.width_m / h) * std::ceil(def.height_m / h);
     if (cells > kMaxBeamCells) {
-      char buf[160];
-      std::snprintf(buf, sizeof buf, "would make %.3g cells, more than %.0f (a direct solve)",
-                    cells, kMaxBeamCells);
-      throw UsageError(std::string(args.has("--resolution") ? "--resolution" : "--height") + ": " +
-                       buf);
+      char buf[200];
+      std::snprintf(buf, sizeof buf,
+                    "--resolution: cells of %g m (%s) would make %.3g cells in this beam, more "
+                    "than %.0f (a direct solve): give a coarser one",
+                    h, args.has("--resolution") ? "given" : "the default, H / 2", cells,
+                    kMaxBeamCells);
+      throw UsageError(buf);
     }
   }
   engine::BeamResult r;

@@ -211,6 +211,7 @@ TEST(SoftCommand, EveryBadFlagIsRefusedNamingTheFlag) {
       {"soft beam --poisson nan", "--poisson"},
       {"soft beam --resolution -0.001", "--resolution"},
       {"soft beam --resolution 1e-6", "--resolution"},  // 10^12 cells: refused, not tried
+      {"soft beam --length 100", "--resolution"},       // 80,000 cells of H/2: refused, not tried
       {"soft beam --element tet7", "--element"},
       {"soft beam --lenght 0.1", "--lenght"},
       {"soft indent --depth 0.02", "--depth"},  // not less than R (0.01)
