@@ -8,6 +8,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
@@ -295,6 +296,20 @@ int run_run_command(const std::vector<std::string>& argv) {
   j.value("physics_step_us_p99", 1e6 * engine.physics_step_time().quantile(0.99));
   j.value("dynamic_bodies",
           static_cast<long long>(engine.physics() ? engine.physics()->bodies().size() : 0));
+  // the soft bodies (docs/soft.md, In scenes): each soft step's time, the bodies frozen by a
+  // blow-up and their faults, the largest node displacement from rest at the end
+  const engine::SoftWorld* soft = engine.soft();
+  j.value("soft_bodies", static_cast<long long>(soft ? soft->size() : 0));
+  j.value("soft_faults", static_cast<long long>(soft ? soft->faults() : 0));
+  j.value("soft_frozen", static_cast<long long>(soft ? soft->frozen() : 0));
+  j.value("soft_steps", static_cast<long long>(soft ? soft->step_time().count() : 0));
+  j.value("soft_step_ms_p50", soft ? 1e3 * soft->step_time().quantile(0.5) : 0.0);
+  j.value("soft_step_ms_p99", soft ? 1e3 * soft->step_time().quantile(0.99) : 0.0);
+  j.value("soft_step_ms_max", soft ? soft->step_ms_max() : 0.0);
+  double soft_max_m = 0.0;
+  for (std::size_t i = 0; soft && i < soft->size(); ++i)
+    soft_max_m = std::max(soft_max_m, soft->max_displacement_m(i));
+  j.value("soft_max_displacement_m", soft_max_m);
   j.value("renderer", frames.renderer_name());
   if (frames.error()) j.value("frames_error", *frames.error());
   if (engine.recorder()) j.value("recording", engine.recorder()->path());

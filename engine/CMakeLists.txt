@@ -58,6 +58,7 @@ hapto_library(engine
   src/scene/texture_check.cpp
   src/runtime/engine.cpp
   src/runtime/physics_world.cpp
+  src/runtime/soft_world.cpp
   src/runtime/replay.cpp
   src/runtime/run_health.cpp)
 target_link_libraries(hapto_engine PUBLIC hapto::device hapto::core Eigen3::Eigen Threads::Threads

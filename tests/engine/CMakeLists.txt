@@ -41,3 +41,6 @@ hapto_test(volume_mesh_tests hapto::engine soft/volume_mesh_file_test.cpp)
 
 # soft: in scene files, compiled into soft bodies
 hapto_test(scene_soft_tests hapto::engine scene_soft_test.cpp)
+
+# soft bodies on the physics thread: the hand's dent, the step multiple, a blow-up frozen
+hapto_test(soft_runtime_tests hapto::engine soft_runtime_test.cpp)

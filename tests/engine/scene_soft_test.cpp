@@ -283,7 +283,7 @@ TEST(SceneSoft, AnOrganLatticeFixedTouchingATable) {
   ASSERT_FALSE(s.fixed_nodes.empty());
   // the fixed nodes are within a cell of the tray's top (z = 0), and every node that close is
   for (std::size_t n = 0; n < s.mesh.node_count(); ++n) {
-    const bool near = s.mesh.nodes()[n].z() <= 0.006 + 1e-9;
+    const bool near = s.mesh.nodes()[n].z() < 0.006;
     EXPECT_EQ(std::binary_search(s.fixed_nodes.begin(), s.fixed_nodes.end(), n), near) << n;
   }
   EXPECT_LT(s.fixed_nodes.size(), s.mesh.node_count() / 2);

@@ -48,6 +48,8 @@ Engine::Engine(const SceneModel& scene, std::unique_ptr<device::KinematicDevice>
   } else {
     def_.haptic.bodies.clear();
   }
+  // the soft bodies step on the same thread, beside Bullet
+  if (def_.physics_enabled && !scene_.soft.empty()) soft_ = std::make_unique<SoftWorld>(scene_);
   loop_ = std::make_unique<HapticLoop>(device_, HapticWorld(scene_.haptic_model), def_.haptic,
                                        &exchange_);
   // the haptic side starts from the bodies' initial poses
@@ -90,12 +92,16 @@ void Engine::physics_step() noexcept {
   const double t0 = monotonic_seconds();
   // the impulse sums the hand has given so far; the step applies what is new
   exchange_.body_impulses.read(impulses_);
-  physics_->step(&impulses_);
-  physics_->write_poses(poses_);
-  exchange_.body_poses.write(poses_);
+  if (physics_) {
+    physics_->step(&impulses_);
+    physics_->write_poses(poses_);
+    exchange_.body_poses.write(poses_);
+  }
+  if (soft_) soft_->step(haptic_state_);  // the hand's reaction as of the newest tick
   ++counters_.physics_steps;
+  physics_t_ += def_.physics.step_s;
   steps_now_.store(counters_.physics_steps, std::memory_order_relaxed);
-  if (recorder_) recorder_->push_step({physics_->steps(), impulses_.tick});
+  if (recorder_ && physics_) recorder_->push_step({physics_->steps(), impulses_.tick});
   step_time_->record(monotonic_seconds() - t0);
 }
 
@@ -118,6 +124,7 @@ void Engine::maybe_frame(double t) noexcept {
   in.haptic = haptic_state_;
   in.poses = physics_ ? &poses_ : nullptr;
   in.physics = physics_.get();
+  in.soft = soft_.get();
   if (sink_) {
     try {
       sink_(in);
@@ -139,7 +146,7 @@ void Engine::run_for(double seconds) {
     device_.advance(T);
     t_virtual_ += T;
     take_haptic_state();
-    while (physics_ && physics_->time() + def_.physics.step_s <= t_virtual_ + 1e-9) {
+    while (steps_physics() && physics_t_ + def_.physics.step_s <= t_virtual_ + 1e-9) {
       physics_step();
     }
     maybe_frame(t_virtual_);
@@ -173,7 +180,7 @@ void Engine::physics_thread() noexcept {
       due = 0;  // paused: no steps, and none owed when it goes on
       next = now + h;
     }
-    for (int i = 0; i < due && physics_; ++i) physics_step();
+    for (int i = 0; i < due && steps_physics(); ++i) physics_step();
     next += due * h;
     maybe_frame(monotonic_seconds() - t0);
     drain_recording();

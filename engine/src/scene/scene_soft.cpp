@@ -81,7 +81,7 @@ TriangleMesh object_surface(const SceneModel& model, std::size_t i) {
   return m;
 }
 
-// the nodes inside or within `tolerance` of the named static object
+// the nodes inside or closer than `tolerance` to the named static object
 std::vector<std::uint32_t> touching_nodes(const SceneModel& model, const SoftFixedDef& f,
                                           const ObjectDef& self, const TetMesh& mesh,
                                           double tolerance) {
@@ -104,7 +104,7 @@ std::vector<std::uint32_t> touching_nodes(const SceneModel& model, const SoftFix
     PrimitiveDef p = other.primitive;
     p.X_WS = other.X_WO;
     for (std::size_t n = 0; n < nodes.size(); ++n) {
-      if (closest_on_primitive(p, nodes[n]).signed_distance <= tolerance) {
+      if (closest_on_primitive(p, nodes[n]).signed_distance < tolerance) {
         out.push_back(static_cast<std::uint32_t>(n));
       }
     }

@@ -21,6 +21,7 @@
 #include "hapto/engine/haptics/recording.hpp"
 #include "hapto/engine/haptics/tick_stats.hpp"
 #include "hapto/engine/runtime/physics_world.hpp"
+#include "hapto/engine/runtime/soft_world.hpp"
 #include "hapto/engine/scene/scene_model.hpp"
 
 namespace hapto::engine {
@@ -42,6 +43,7 @@ struct FrameInput {
   HapticState haptic;
   const BodyPoses* poses = nullptr;
   const PhysicsWorld* physics = nullptr;  // for body names and links (read only)
+  const SoftWorld* soft = nullptr;        // the soft bodies now (read only; same thread)
 };
 using FrameSink = std::function<void(const FrameInput&)>;
 
@@ -85,6 +87,8 @@ class Engine {
   const HapticLoop& haptic() const noexcept { return *loop_; }
   PhysicsWorld* physics() noexcept { return physics_.get(); }
   const PhysicsWorld* physics() const noexcept { return physics_.get(); }
+  // the soft bodies (null when the scene has none or physics is off); read after stop()
+  const SoftWorld* soft() const noexcept { return soft_.get(); }
   // read after stop() (or on the physics thread); physics_steps_now() any time
   const EngineCounters& counters() const noexcept { return counters_; }
   std::uint64_t physics_steps_now() const noexcept { return steps_now_.load(); }
@@ -108,7 +112,8 @@ class Engine {
   bool physics_stalled_now() const noexcept { return stalled_.load(); }
 
  private:
-  void physics_step() noexcept;  // one step: impulses in, step, poses out
+  void physics_step() noexcept;  // one step: impulses in, step, poses out; soft bodies
+  bool steps_physics() const noexcept { return physics_ || soft_; }
   void maybe_frame(double t) noexcept;
   void take_haptic_state() noexcept;  // newest state from the mailbox, to the trace
   void physics_thread() noexcept;
@@ -123,6 +128,7 @@ class Engine {
   device::HapticDevice& device_;
   EngineDef def_;
   std::unique_ptr<PhysicsWorld> physics_;
+  std::unique_ptr<SoftWorld> soft_;
   HapticExchange exchange_;  // every mailbox between the two threads
   std::unique_ptr<HapticLoop> loop_;
   std::unique_ptr<DurationHistogram> step_time_;
@@ -138,6 +144,7 @@ class Engine {
   HapticState haptic_state_;
   double next_frame_t_ = 0.0;
   double t_virtual_ = 0.0;
+  double physics_t_ = 0.0;  // physics steps taken times the step [s]
   std::thread thread_;
   std::atomic<bool> stop_physics_{false};
   std::atomic<double> stall_s_{0.0};
