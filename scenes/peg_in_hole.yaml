@@ -69,3 +69,13 @@ run:
       - { t_s: 8.6, position_m: [0.045, 0.0, -0.006], gripper_force_n: 1.5 }
       - { t_s: 8.9, position_m: [0.045, 0.0, -0.006], gripper_force_n: -1.0 }
       - { t_s: 9.9, position_m: [0.045, 0.0, 0.030], gripper_force_n: -1.0 }
+fixtures:
+  # guidance along the hole's axis: within 5 mm of it the tool is pulled onto the axis
+  # (4000 N/m, stiffer than the hand's grip, so an imprecise hand still meets the 0.25 mm
+  # clearance), and let go gently beyond; motion along the axis is free
+  - name: hole_axis
+    guidance: { line: { point_m: [0.0, 0.0, 0.0], direction: [0.0, 0.0, 1.0] } }
+    stiffness_n_per_m: 4000
+    damping_n_s_per_m: 10
+    range_m: 0.005
+    max_force_n: 5

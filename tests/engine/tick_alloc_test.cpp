@@ -154,7 +154,7 @@ TEST(HapticTick, AllocatesNothingInContact) {
 // magnet and viscosity it comes near and into), and a primitive with a magnet and
 // viscosity beside it: the effects' queries (closest points, the inside test) and their
 // state allocate nothing
-TEST(HapticTick, AllocatesNothingWithEveryEffect) {
+TEST(HapticTick, AllocatesNothingWithEveryEffectAndAGuide) {
   REQUIRE_COUNTER();
   const device::DeviceModel m = device::default_device_model();
   device::SimDevice dev(m);
@@ -181,6 +181,13 @@ TEST(HapticTick, AllocatesNothingWithEveryEffect) {
   ball.material.effects.magnet = {0.02, 1.0};
   ball.material.effects.viscosity.damping_n_s_per_m = 1.0;
   def.primitives.push_back(ball);
+  GuidanceDef rail;  // and a guidance fixture: a polyline past the hand
+  rail.shape = GuideShape::polyline;
+  rail.points_W = {c + Eigen::Vector3d(-0.02, 0.0, 0.0), c, c + Eigen::Vector3d(0.0, 0.02, 0.01)};
+  rail.stiffness_n_per_m = 200.0;
+  rail.damping_n_s_per_m = 1.0;
+  rail.range_m = 0.03;
+  def.guidance.push_back(rail);
   const HapticWorld world(std::move(def));
   auto loop = std::make_unique<HapticLoop>(dev, world);
   for (int k = 0; k < 500; ++k) {  // warm-up

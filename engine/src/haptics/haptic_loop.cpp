@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "hapto/core/clock.hpp"
+#include "hapto/engine/haptics/virtual_fixtures.hpp"
 
 namespace hapto::engine {
 
@@ -142,6 +143,9 @@ void HapticLoop::contact_stage(TickData& k) noexcept {
   k.contact = contact_force(world_, proxy_, k.p_W, v_rel);
   // effects: the touched object's on the contact, the others' fields on the hand
   if (!effect_objects_.empty()) effects(k);
+  // guidance fixtures: fields on the hand
+  for (const GuidanceDef& guide : world_.guidance())
+    k.field_force += guidance_force(guide, k.p_W, k.v_W);
   // a grasped body pulls the hand through the coupling
   ToolPose tool;
   tool.p_W = k.p_W;

@@ -136,8 +136,9 @@ Material read_material(MapReader m, ObjectDef& obj) {
   return mat;
 }
 
-void read_object(MapReader o, ObjectDef& obj, std::vector<std::string>& warnings) {
-  obj.name = o.text("name");
+// what an object is made of and where: its source (mesh, generated or primitive), its
+// pose, and what the hand feels (objects and forbidden regions share these keys)
+void read_shape(MapReader& o, ObjectDef& obj) {
   // exactly one source: a mesh file, a generated mesh, or a primitive
   const int sources = int(o.has("mesh")) + int(o.has("generated")) + int(o.has("primitive"));
   if (sources != 1) o.fail("", "needs exactly one of mesh, generated or primitive");
@@ -173,6 +174,11 @@ void read_object(MapReader o, ObjectDef& obj, std::vector<std::string>& warnings
   obj.X_WO = read_pose(o);
   obj.haptic = true;
   if (o.has("haptic")) obj.material = read_material(o.child("haptic"), obj);
+}
+
+void read_object(MapReader o, ObjectDef& obj, std::vector<std::string>& warnings) {
+  obj.name = o.text("name");
+  read_shape(o, obj);
   if (o.has("display")) {
     MapReader d = o.child("display");
     read_color(d, obj.display.color, warnings);
@@ -217,6 +223,64 @@ void read_object(MapReader o, ObjectDef& obj, std::vector<std::string>& warnings
   o.finish();
 }
 
+// a guidance fixture's guide: exactly one of line, polyline or plane
+void read_guide(MapReader g, GuidanceDef& guide) {
+  const int shapes = int(g.has("line")) + int(g.has("polyline")) + int(g.has("plane"));
+  if (shapes != 1) g.fail("", "needs exactly one of line, polyline or plane");
+  if (g.has("polyline")) {
+    MapReader l = g.child("polyline");
+    guide.shape = GuideShape::polyline;
+    const std::vector<double> xyz = l.numbers("points_m", -kLen, kLen, "m");
+    if (xyz.size() < 6 || xyz.size() % 3 != 0)
+      l.fail("points_m", "needs at least two points, three numbers each [x, y, z, x, y, z, ...]");
+    guide.points_W.clear();
+    for (std::size_t i = 0; i < xyz.size(); i += 3)
+      guide.points_W.emplace_back(xyz[i], xyz[i + 1], xyz[i + 2]);
+    for (std::size_t i = 0; i + 1 < guide.points_W.size(); ++i)
+      if ((guide.points_W[i + 1] - guide.points_W[i]).norm() < 1e-9)
+        l.fail("points_m", "point " + std::to_string(i + 1) + " repeats the point before it");
+    l.finish();
+  } else {
+    const bool line = g.has("line");
+    MapReader l = g.child(line ? "line" : "plane");
+    guide.shape = line ? GuideShape::line : GuideShape::plane;
+    guide.points_W = {l.vec3("point_m", -kLen, kLen, "m")};
+    const char* axis = line ? "direction" : "normal";
+    guide.direction_W = l.vec3(axis, -1.0, 1.0, "");
+    if (guide.direction_W.norm() < 1e-6) l.fail(axis, "must not be zero");
+    guide.direction_W.normalize();
+    l.finish();
+  }
+  g.finish();
+}
+
+// fixtures: guidance (a spring onto a line, polyline or plane) or a forbidden region (a
+// shape the proxy is kept out of, neither drawn nor simulated)
+void read_fixture(MapReader f, SceneDef& s) {
+  const std::string name = f.text("name");
+  if (f.has("guidance") == f.has("forbidden"))
+    f.fail("", "needs exactly one of guidance or forbidden");
+  if (f.has("forbidden")) {
+    ObjectDef region;
+    region.name = name;
+    MapReader r = f.child("forbidden");
+    read_shape(r, region);
+    r.finish();
+    f.finish();
+    s.forbidden.push_back(std::move(region));
+    return;
+  }
+  GuidanceDef guide;
+  guide.name = name;
+  read_guide(f.child("guidance"), guide);
+  guide.stiffness_n_per_m = f.number("stiffness_n_per_m", 0.0, kStiffness, "N/m");
+  guide.damping_n_s_per_m = f.number_or("damping_n_s_per_m", 0.0, 0.0, 1e3, "N s/m");
+  guide.range_m = f.number_or("range_m", 0.0, 0.0, kLen, "m");
+  guide.max_force_n = f.number_or("max_force_n", guide.max_force_n, 0.0, 100.0, "N");
+  f.finish();
+  s.guidance.push_back(std::move(guide));
+}
+
 }  // namespace
 
 SceneDef parse_scene_text(const std::string& text, const std::string& file_name) {
@@ -248,6 +312,8 @@ SceneDef parse_scene_text(const std::string& text, const std::string& file_name)
     w.finish();
     s.walls.push_back(wall);
   }
+  // virtual fixtures
+  for (MapReader& f : root.maps("fixtures")) read_fixture(std::move(f), s);
   // the device and its workspace in the world
   s.device_at = where(root, "device");
   if (root.has("device")) {

@@ -271,6 +271,13 @@ SceneModel compile_scene(const SceneDef& def) {
     }
     model.objects.push_back(info);
   }
+  // forbidden regions' meshes: felt after the objects' (neither drawn nor simulated)
+  for (const ObjectDef& region : def.forbidden) {
+    if (region.source == ObjectDef::Source::primitive) continue;
+    SceneObjectInfo info;
+    const TriangleMesh mesh = load_object_mesh(model, region, info, triangles);
+    wd.meshes.push_back({std::make_shared<const MeshBvh>(mesh), region.X_WO, haptic_material(def, region)});
+  }
   for (std::size_t i = 0; i < def.objects.size(); ++i) {
     const ObjectDef& obj = def.objects[i];
     if (obj.source != ObjectDef::Source::primitive || !obj.haptic) continue;
@@ -288,8 +295,16 @@ SceneModel compile_scene(const SceneDef& def) {
     if (obj.source == ObjectDef::Source::primitive && obj.haptic)
       model.objects[i].world_index = n_mesh + k++;
   }
+  for (const ObjectDef& region : def.forbidden) {  // and their primitives, after all others
+    if (region.source != ObjectDef::Source::primitive) continue;
+    PrimitiveDef p = region.primitive;
+    p.X_WS = region.X_WO;
+    p.material = haptic_material(def, region);
+    wd.primitives.push_back(p);
+  }
   warn_bodies(model);
   wd.walls = def.walls;
+  wd.guidance = def.guidance;
   model.haptic_model = std::make_shared<const HapticModel>(std::move(wd));
   model.soft = compile_soft_objects(model);  // scene_soft.cpp
   return model;

@@ -13,6 +13,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "hapto/engine/geometry/fixture_def.hpp"
 #include "hapto/engine/geometry/material.hpp"
 #include "hapto/engine/geometry/mesh_bvh.hpp"
 #include "hapto/engine/geometry/shapes.hpp"
@@ -29,6 +30,7 @@ struct HapticWorldDef {
   std::vector<MeshObjectDef> meshes;
   std::vector<PrimitiveDef> primitives;  // X_WS: where each starts
   std::vector<WallDef> walls;
+  std::vector<GuidanceDef> guidance;  // virtual fixtures pulling the tool onto a guide
   // FCL's dynamic AABB tree culls the objects a query tests once the world has this many
   // bounded objects (planes are always tested); a large value turns it off
   int broadphase_min_objects = 8;
@@ -65,6 +67,7 @@ class HapticModel {
     return is_mesh(object) ? mesh(object).X_WM : primitive(object).X_WS;
   }
   const std::vector<WallDef>& walls() const noexcept { return def_.walls; }
+  const std::vector<GuidanceDef>& guidance() const noexcept { return def_.guidance; }
   // the length scale tolerances follow: the smallest object's size (at least 1 mm)
   double scale() const noexcept { return scale_; }
   // per mesh: a ray this long leaves it from anywhere inside [m]

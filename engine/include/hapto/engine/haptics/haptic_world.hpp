@@ -119,6 +119,7 @@ class HapticWorld {
   // the model's, for short
   const Material& material(int object) const noexcept { return model_->material(object); }
   const std::vector<WallDef>& walls() const noexcept { return model_->walls(); }
+  const std::vector<GuidanceDef>& guidance() const noexcept { return model_->guidance(); }
   int object_count() const noexcept { return model_->object_count(); }
   double scale() const noexcept { return model_->scale(); }
 

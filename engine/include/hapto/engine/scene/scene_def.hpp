@@ -12,6 +12,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "hapto/engine/geometry/fixture_def.hpp"
 #include "hapto/engine/geometry/material.hpp"
 #include "hapto/engine/geometry/shapes.hpp"
 #include "hapto/engine/haptics/passivity_control.hpp"
@@ -133,6 +134,8 @@ struct SceneDef {
   std::string asset_root;  // assets resolve (and must stay) under this folder
   std::vector<ObjectDef> objects;
   std::vector<WallDef> walls;
+  std::vector<GuidanceDef> guidance;  // fixtures: guidance
+  std::vector<ObjectDef> forbidden;   // fixtures: forbidden regions (felt, never drawn)
   std::string device = "sim";
   SourceLocation device_at;       // where device.name was written (the file, when it was not)
   WorkspaceMap workspace;         // device frame -> world
