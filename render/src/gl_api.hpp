@@ -48,6 +48,7 @@ namespace hapto::render::detail {
   X(DeleteBuffers, DELETEBUFFERS)                                   \
   X(BindBuffer, BINDBUFFER)                                         \
   X(BufferData, BUFFERDATA)                                         \
+  X(BufferSubData, BUFFERSUBDATA)                                   \
   X(MapBufferRange, MAPBUFFERRANGE)                                 \
   X(UnmapBuffer, UNMAPBUFFER)                                       \
   X(FenceSync, FENCESYNC)                                           \

@@ -56,6 +56,7 @@ MeshBuffers::MeshBuffers(const GlApi& gl, const std::vector<Geometry>& levels,
   if (texture != nullptr && !texture->empty()) check_texture_size(gl, *texture);
   // interleave every level into one vertex array, offsetting each level's indices
   const bool with_uv = !levels.empty() && !levels[0].uvs.empty();
+  with_uv_ = with_uv;
   const std::size_t floats = with_uv ? 8 : 6;
   std::vector<float> vertices;
   std::vector<std::uint32_t> indices;
@@ -66,6 +67,7 @@ MeshBuffers::MeshBuffers(const GlApi& gl, const std::vector<Geometry>& levels,
                                        g.normals[i].x(), g.normals[i].y(), g.normals[i].z()});
       if (with_uv) vertices.insert(vertices.end(), {g.uvs[i].x(), g.uvs[i].y()});
     }
+    if (levels_.empty()) level0_vertices_ = g.positions.size();
     levels_.push_back(
         {static_cast<GLsizei>(g.indices.size()), indices.size() * sizeof(std::uint32_t)});
     for (std::uint32_t i : g.indices) indices.push_back(base + i);
@@ -96,6 +98,22 @@ MeshBuffers::MeshBuffers(const GlApi& gl, const std::vector<Geometry>& levels,
 
   if (with_uv && texture != nullptr && !texture->empty()) texture_ = upload_texture(gl_, *texture);
   check_gl(gl_, "uploading a mesh");
+}
+
+bool MeshBuffers::update_level0(const std::vector<Eigen::Vector3f>& positions,
+                                const std::vector<Eigen::Vector3f>& normals) {
+  if (with_uv_ || positions.size() != level0_vertices_ || normals.size() != level0_vertices_) {
+    return false;
+  }
+  scratch_.clear();
+  for (std::size_t i = 0; i < positions.size(); ++i) {
+    scratch_.insert(scratch_.end(), {positions[i].x(), positions[i].y(), positions[i].z(),
+                                     normals[i].x(), normals[i].y(), normals[i].z()});
+  }
+  gl_.BindBuffer(GL_ARRAY_BUFFER, vbo_);
+  gl_.BufferSubData(GL_ARRAY_BUFFER, 0, static_cast<GLsizeiptr>(scratch_.size() * sizeof(float)),
+                    scratch_.data());
+  return true;
 }
 
 MeshBuffers::~MeshBuffers() {

@@ -26,6 +26,10 @@ class MeshBuffers {
   std::size_t level_count() const { return levels_.size(); }
   std::size_t triangles(std::size_t level) const { return levels_[level].count / 3; }
   bool textured() const { return texture_ != 0; }
+  // new positions and normals for level 0 (a deforming mesh), as many as it has vertices;
+  // false (nothing changed) when the counts differ or the mesh has uvs
+  bool update_level0(const std::vector<Eigen::Vector3f>& positions,
+                     const std::vector<Eigen::Vector3f>& normals);
 
  private:
   struct Level {
@@ -35,6 +39,9 @@ class MeshBuffers {
   const GlApi& gl_;
   GLuint vao_ = 0, vbo_ = 0, ibo_ = 0, texture_ = 0;
   std::vector<Level> levels_;
+  std::size_t level0_vertices_ = 0;
+  bool with_uv_ = false;
+  std::vector<float> scratch_;  // update_level0's interleaved vertices
 };
 
 }  // namespace hapto::render::detail

@@ -129,6 +129,18 @@ void Renderer::render(const RenderSnapshot& snapshot) {
   }
   const detail::GlApi& gl = context_.gl();
   const detail::ShadingProgram::Uniforms& u = program_->uniforms();
+  for (const ObjectVertices& v : snapshot.object_vertices) {
+    if (v.object < 0 || v.object >= static_cast<int>(objects_.size())) {
+      throw std::invalid_argument("RenderSnapshot: object_vertices names object " +
+                                  std::to_string(v.object) + " of " +
+                                  std::to_string(objects_.size()));
+    }
+    const auto mesh = static_cast<std::size_t>(objects_[static_cast<std::size_t>(v.object)].mesh);
+    if (!meshes_[mesh]->update_level0(v.positions, v.normals)) {
+      throw std::invalid_argument("RenderSnapshot: object_vertices for object " +
+                                  std::to_string(v.object) + " do not match its mesh");
+    }
+  }
 
   // the camera: matrices, frustum planes, and the scale from angular to pixel size
   const CameraDef& cam = snapshot.view_camera ? *snapshot.view_camera : camera(snapshot.camera);

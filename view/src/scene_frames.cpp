@@ -33,6 +33,22 @@ render::RenderSnapshot snapshot_of(const engine::FrameInput& in, const engine::S
       s.object_poses.push_back(X);
     }
   }
+  if (in.soft) {
+    // each soft body's surface on its nodes now, back in its object's frame
+    for (std::size_t r = 0; r < scene_object_of.size(); ++r) {
+      for (std::size_t b = 0; b < in.soft->size(); ++b) {
+        const engine::SoftObjectModel& m = in.soft->model(b);
+        if (m.scene_object != scene_object_of[r]) continue;
+        engine::TriangleMesh moved = m.surface;
+        const Eigen::Isometry3d X_OW = m.X_WO.inverse();
+        const std::vector<Eigen::Vector3d> p = in.soft->surface_W(b);
+        for (std::size_t v = 0; v < p.size(); ++v) moved.vertices[v] = (X_OW * p[v]).cast<float>();
+        engine::compute_vertex_normals(moved);
+        s.object_vertices.push_back(
+            {static_cast<int>(r), std::move(moved.vertices), std::move(moved.vertex_normals)});
+      }
+    }
+  }
   return s;
 }
 

@@ -57,6 +57,13 @@ render::Texture texture_of(const engine::ObjectDef& o, const std::string& file) 
 
 }  // namespace
 
+const engine::SoftObjectModel* soft_model_of(const engine::SceneModel& scene, int object) {
+  for (const auto& m : scene.soft) {
+    if (m->scene_object == object) return m.get();
+  }
+  return nullptr;
+}
+
 void check_display(const engine::SceneModel& scene) {
   for (const engine::ObjectDef& o : scene.def.objects) {
     if (!o.display.texture.empty()) textured(scene.def, o);
@@ -98,6 +105,15 @@ render::RenderModelDef render_model_for(const engine::SceneModel& scene,
   };
   for (std::size_t i = 0; i < s.objects.size(); ++i) {
     const engine::ObjectDef& o = s.objects[i];
+    if (const engine::SoftObjectModel* soft = soft_model_of(scene, static_cast<int>(i))) {
+      // a soft body: its embedded surface, whose vertices each frame moves (snapshot_of)
+      render::MeshDef mesh;
+      mesh.name = o.name;
+      mesh.color = colour(o.display.color);
+      mesh.geometry = geometry_of(soft->surface);
+      add_object(std::move(mesh), static_cast<int>(i));
+      continue;
+    }
     if (o.source == engine::ObjectDef::Source::primitive && o.body.dynamic &&
         o.primitive.kind != engine::ShapeKind::plane) {
       // a moving primitive is an object (its pose changes per frame), not a fixture

@@ -164,6 +164,12 @@ class RenderModel {
 };
 
 // the per-frame state, copied from the engine (the renderer keeps no reference to it)
+// a deforming object's vertices this frame, in its mesh's frame, one per level-0 vertex
+struct ObjectVertices {
+  int object = 0;  // index into the model's objects
+  std::vector<Eigen::Vector3f> positions{}, normals{};
+};
+
 struct RenderSnapshot {
   std::vector<Eigen::Isometry3d> object_poses{};  // empty: the model's; else one per object
   Eigen::Vector3d tool_position = Eigen::Vector3d::Zero();   // device cursor [m]
@@ -175,6 +181,9 @@ struct RenderSnapshot {
   int camera = 0;          // index into the model's cameras
   // a camera of the viewer's own (an orbiting window): drawn from it instead of `camera`
   std::optional<CameraDef> view_camera{};
+  // deforming objects (soft bodies): their level 0 redrawn with these vertices; a mesh
+  // drawn by several objects changes for all of them
+  std::vector<ObjectVertices> object_vertices{};
 };
 
 }  // namespace hapto::render

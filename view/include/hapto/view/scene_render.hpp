@@ -13,6 +13,9 @@ namespace hapto::view {
 // what the renderer draws of a compiled scene (meshes, primitives, walls, cameras, lights);
 // scene_object_of (optional) gets the scene object each render object shows (moving
 // bodies are render objects, so a snapshot can pose them)
+// the soft body model of scene object `object`, or null
+const engine::SoftObjectModel* soft_model_of(const engine::SceneModel& scene, int object);
+
 render::RenderModelDef render_model_for(const engine::SceneModel& scene,
                                         std::vector<int>* scene_object_of = nullptr);
 
