@@ -1,6 +1,6 @@
 # soft_block: a soft block fixed on a table, pressed by the scripted hand (issue 15, item 9).
 #
-# The block (40 x 40 x 20 mm, E = 60 kPa, nu = 0.45, tet4 cells of 5 mm, stepped every 2 ms) is held where it
+# The block (40 x 40 x 20 mm, E = 25 kPa, nu = 0.45, tet4 cells of 5 mm, stepped every 4 ms) is held where it
 # touches the table; the hand comes down on its middle, presses for a second and lifts.
 # The haptic surface stays the rest surface (issue 16 feels the dent); the frames show it.
 name: soft_block
@@ -12,12 +12,12 @@ objects:
     haptic: { stiffness_n_per_m: 800 }
     display: { color: [0.85, 0.45, 0.4] }
     soft:
-      youngs_modulus_pa: 60000
+      youngs_modulus_pa: 25000
       poisson_ratio: 0.45
       density_kg_m3: 1000
       damping: 0.3
       resolution_m: 0.005
-      step_s: 0.002
+      step_s: 0.004
       fixed:
         - touching: table
   - name: table
@@ -31,7 +31,9 @@ device:
   name: sim
   workspace: { offset_m: [-0.045, 0.0, -0.02] }
 cameras:
-  - { name: main, eye_m: [0.06, -0.08, 0.07], target_m: [0.0, 0.0, 0.012], fov_deg: 40 }
+  - { name: main, eye_m: [0.045, -0.06, 0.04], target_m: [0.0, 0.0, 0.012], fov_deg: 35 }
+lights:  # from the side, low, so that the dent shades
+  - { type: directional, direction: [-0.8, 0.5, -0.4] }
 run:
   duration_s: 3.4
   hand:

@@ -42,6 +42,7 @@ hapto_test(passivity_tests hapto::lab lab/passivity_test.cpp lab/passivity_ideal
 
 hapto_test(cli_tests hapto_cli
   cli/capture_physics_test.cpp
+  cli/capture_soft_test.cpp
   cli/cli_test.cpp
   cli/command_names_test.cpp
   cli/device_faults_test.cpp

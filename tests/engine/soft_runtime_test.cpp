@@ -49,7 +49,7 @@ TEST(SoftRuntime, TheHandDentsTheBlockAsBoussinesqSaysAndItSpringsBack) {
   const std::size_t top = nearest_node(m, Eigen::Vector3d(0.0, 0.0, 0.02));
   const double z0 = m.mesh.nodes()[top].z();
   engine.run_for(0.8);  // settled under gravity, the hand above
-  EXPECT_EQ(soft.body(0).steps(), engine.counters().physics_steps / 2);
+  EXPECT_EQ(soft.body(0).steps(), engine.counters().physics_steps / 4);
   const double sag = z0 - soft.body(0).position(top).z();
   EXPECT_GE(sag, 0.0);
   EXPECT_LT(sag, 1e-4);
@@ -91,7 +91,7 @@ TEST(SoftRuntime, TheHandDentsTheBlockAsBoussinesqSaysAndItSpringsBack) {
 }
 
 TEST(SoftRuntime, AStepOfThreePhysicsStepsStepsAThirdAsOften) {
-  const SceneModel scene = soft_block("      step_s: 0.002\n", "      step_s: 0.003\n");
+  const SceneModel scene = soft_block("      step_s: 0.004\n", "      step_s: 0.003\n");
   ASSERT_EQ(scene.soft[0]->physics_steps_per_step, 3);
   auto dev = open_scene_sim_device(scene, device::default_device_model(), true);
   Engine engine(scene, *dev, engine_def_for(scene));

@@ -39,15 +39,24 @@ TetMesh transformed(const TetMesh& m, const Eigen::Isometry3d& X, const std::str
   return TetMesh(std::move(nodes), m.connectivity(), m.nodes_per_element(), src);
 }
 
-// the surface a boundary gives: its vertices are the nodes on it, in the object's frame
+// the surface a boundary gives (a box's): its vertices are the nodes on it, in the object's
+// frame, one copy per side of the box a node is on (the faces grouped by the axis their
+// normal is nearest), so the box's edges stay sharp when drawn
 TriangleMesh boundary_surface(const TetMesh& mesh, const Eigen::Isometry3d& X_WO) {
   TriangleMesh s;
-  std::map<std::uint32_t, std::uint32_t> vertex_of;
+  std::map<std::pair<std::uint32_t, int>, std::uint32_t> vertex_of;
+  const Eigen::Isometry3d X_OW = X_WO.inverse();
   for (const auto& f : boundary_faces(mesh)) {
+    const Eigen::Vector3d& a = mesh.nodes()[f[0]];
+    Eigen::Vector3d n = X_OW.linear() * (mesh.nodes()[f[1]] - a).cross(mesh.nodes()[f[2]] - a);
+    Eigen::Index axis = 0;
+    n.cwiseAbs().maxCoeff(&axis);
+    const int side = 2 * static_cast<int>(axis) + (n[axis] < 0.0 ? 1 : 0);
     std::array<std::uint32_t, 3> t{};
     for (int k = 0; k < 3; ++k) {
-      auto [it, fresh] = vertex_of.try_emplace(f[k], static_cast<std::uint32_t>(s.vertices.size()));
-      if (fresh) s.vertices.push_back((X_WO.inverse() * mesh.nodes()[f[k]]).cast<float>());
+      auto [it, fresh] =
+          vertex_of.try_emplace({f[k], side}, static_cast<std::uint32_t>(s.vertices.size()));
+      if (fresh) s.vertices.push_back((X_OW * mesh.nodes()[f[k]]).cast<float>());
       t[k] = it->second;
     }
     s.triangles.push_back(t);
