@@ -1,7 +1,8 @@
 # soft_block: a soft block fixed on a table, pressed by the scripted hand (issue 15, item 9).
 #
-# The block (40 x 40 x 20 mm, E = 25 kPa, nu = 0.45, tet4 cells of 5 mm, stepped every 4 ms) is held where it
-# touches the table; the hand comes down on its middle, presses for a second and lifts.
+# The block (40 x 40 x 20 mm, E = 25 kPa, nu = 0.45, tet4 cells of 5 mm, stepped every
+# 4 ms) is held where it touches the table; the hand comes down on its middle, presses for
+# a second and lifts.
 # The haptic surface stays the rest surface (issue 16 feels the dent); the frames show it.
 name: soft_block
 objects:
