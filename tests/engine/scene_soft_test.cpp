@@ -7,7 +7,8 @@
 // the soft field. A box compiles into its grid with exactly the nodes below the plane
 // fixed, the inclusion's elements (and only they) carry its material, the surface follows
 // the nodes; an organ lattice fixed `touching` a table holds the nodes near the table top
-// and none far above it; a VTK volume mesh compiles with the nodes in its fixed box.
+// and none far above it; a VTK volume mesh compiles with the nodes in its fixed box; a
+// body nothing holds, or one that physics.enabled: false would never step, warns.
 #include <unistd.h>
 
 #include <filesystem>
@@ -295,7 +296,7 @@ TEST(SceneSoft, AnOrganLatticeFixedTouchingATable) {
   }
 }
 
-TEST(SceneSoft, AVolumeMeshCompilesWithItsFixedBoxAndAnUnheldBodyWarns) {
+TEST(SceneSoft, AVolumeMeshCompilesWithItsFixedBoxAndAnUnheldOrUnsteppedBodyWarns) {
   const auto dir = temp_dir();
   const TetMesh box =
       make_box_tets(Eigen::Vector3d(-0.02, -0.02, -0.01), Eigen::Vector3d(0.02, 0.02, 0.01), 0.01);
@@ -324,6 +325,11 @@ TEST(SceneSoft, AVolumeMeshCompilesWithItsFixedBoxAndAnUnheldBodyWarns) {
       std::string::npos)
       << l.warnings[0];
   EXPECT_NE(l.warnings[0].find("falls under gravity"), std::string::npos);
+  // with the physics thread off it would never step: a warning too
+  const SceneModel off = compile_scene(
+      parse_scene_text(loose + "physics: { enabled: false }\n", (dir / "v.yaml").string()));
+  ASSERT_EQ(off.warnings.size(), 2u);
+  EXPECT_NE(off.warnings[0].find("never stepped"), std::string::npos) << off.warnings[0];
   std::filesystem::remove_all(dir);
 }
 

@@ -272,6 +272,12 @@ std::vector<std::shared_ptr<const SoftObjectModel>> compile_soft_objects(SceneMo
     std::sort(m->fixed_nodes.begin(), m->fixed_nodes.end());
     m->fixed_nodes.erase(std::unique(m->fixed_nodes.begin(), m->fixed_nodes.end()),
                          m->fixed_nodes.end());
+    if (!def.physics.enabled) {
+      warn(model, d.at,
+           obj.name +
+               ": physics.enabled is false, so the soft body is never stepped (it stands "
+               "at rest)");
+    }
     if (m->fixed_nodes.empty()) {
       warn(model, d.at,
            obj.name +
