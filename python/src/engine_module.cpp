@@ -5,6 +5,7 @@
 #include <pybind11/stl.h>
 #include <stdlib.h>  // mkdtemp
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -276,6 +277,19 @@ class PyEngine {
     d["physics_step_us_p99"] = 1e6 * engine_->physics_step_time().quantile(0.99);
     d["dynamic_bodies"] =
         static_cast<long long>(engine_->physics() ? engine_->physics()->bodies().size() : 0);
+    // the soft bodies, as `hapto run` gives them (docs/soft.md, In scenes)
+    const engine::SoftWorld* soft = engine_->soft();
+    d["soft_bodies"] = static_cast<long long>(soft ? soft->size() : 0);
+    d["soft_faults"] = static_cast<long long>(soft ? soft->faults() : 0);
+    d["soft_frozen"] = static_cast<long long>(soft ? soft->frozen() : 0);
+    d["soft_steps"] = static_cast<long long>(soft ? soft->step_time().count() : 0);
+    d["soft_step_ms_p50"] = soft ? 1e3 * soft->step_time().quantile(0.5) : 0.0;
+    d["soft_step_ms_p99"] = soft ? 1e3 * soft->step_time().quantile(0.99) : 0.0;
+    d["soft_step_ms_max"] = soft ? soft->step_ms_max() : 0.0;
+    double soft_max_m = 0.0;
+    for (std::size_t i = 0; soft && i < soft->size(); ++i)
+      soft_max_m = std::max(soft_max_m, soft->max_displacement_m(i));
+    d["soft_max_displacement_m"] = soft_max_m;
     d["renderer"] = "";
     d["stopped_by_signal"] = interrupted_;
     d["out_dir"] = py::none();  // nothing is written
