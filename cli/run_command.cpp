@@ -106,20 +106,21 @@ void progress(double done, double total) {
   std::fflush(stderr);
 }
 
-// the device of the run, opened once: a simulated one held by the scene's scripted hand
-// (the delta of a model, or the ideal point mass), or a real one
+// a device of the run, opened once: a simulated one held by the scene's scripted hand
+// `hand` (the delta of a model, or the ideal point mass), or a real one
 std::unique_ptr<device::HapticDevice> open_run_device(const engine::SceneModel& scene,
                                                       const device::DeviceSpec& spec, bool realtime,
-                                                      const engine::HapticLoopDef& loop) {
+                                                      const engine::HapticLoopDef& loop,
+                                                      std::size_t hand = 0) {
   switch (spec.kind) {
     case device::DeviceKind::sim:
       return std::make_unique<device::KinematicDevice>(
-          engine::open_scene_sim_device(scene, device::device_model_of(spec), !realtime),
+          engine::open_scene_sim_device(scene, device::device_model_of(spec), !realtime, hand),
           engine::kinematic_def_of(loop));
     case device::DeviceKind::ideal: {
       device::IdealDeviceDef def;
       def.virtual_time = !realtime;
-      return engine::open_scene_ideal_device(scene, def);
+      return engine::open_scene_ideal_device(scene, def, hand);
     }
     case device::DeviceKind::pointer:
       throw UsageError(
@@ -202,11 +203,29 @@ int run_run_command(const std::vector<std::string>& argv) {
   if (args.has("--record")) check_record_path(args.text("--record"), out, inputs);
   engine::EngineDef def = engine::engine_def_for(scene);
   if (args.has("--no-frames")) def.frame_rate_hz = 0.0;
-  auto device = open_run_device(scene, device_spec, realtime, def.haptic);
+  // the devices: the first as --device or the scene says, the others as their devices[i]
+  std::vector<std::unique_ptr<device::HapticDevice>> devices;
+  std::vector<std::string> device_names{device_name};
+  devices.push_back(open_run_device(scene, device_spec, realtime, def.haptic));
+  for (std::size_t i = 0; i < scene.def.more_hands.size(); ++i) {
+    const engine::SceneHandDef& h = scene.def.more_hands[i];
+    const device::DeviceSpec spec = device::parse_device_spec(
+        h.device, h.device_at.file, h.device_at.line, h.device_at.column, h.device_at.field);
+    if (spec.simulated() != simulated)
+      throw UsageError(h.device_at.file + ":" + std::to_string(h.device_at.line) + ": " +
+                       h.device_at.field + ": '" + h.device + "' beside '" + device_name +
+                       "': a run's devices are all simulated or all real");
+    devices.push_back(open_run_device(scene, spec, realtime, def.more_hands[i], i + 1));
+    device_names.push_back(h.device);
+  }
+  if (devices.size() > 1 && args.has("--record"))
+    throw UsageError("--record: a run of several devices is not recorded yet (one device only)");
   prepare_out_dir(args, "hapto-out/run", kRunOutputs, inputs);
 
   // the engine, its frames and its trace
-  engine::Engine engine(scene, *device, def);
+  std::vector<device::HapticDevice*> device_ptrs;
+  for (const auto& d : devices) device_ptrs.push_back(d.get());
+  engine::Engine engine(scene, device_ptrs, def);
   if (args.has("--record")) {
     try {
       engine.record(args.text("--record"), scene_file, device_name);
@@ -310,6 +329,20 @@ int run_run_command(const std::vector<std::string>& argv) {
   for (std::size_t i = 0; soft && i < soft->size(); ++i)
     soft_max_m = std::max(soft_max_m, soft->max_displacement_m(i));
   j.value("soft_max_displacement_m", soft_max_m);
+  // every device (the keys above are the first's)
+  j.begin_array("devices");
+  for (std::size_t i = 0; i < engine.hand_count(); ++i) {
+    const engine::HapticLoop& hand = engine.haptic(i);
+    j.begin_object();
+    j.value("name", device_names[i]);
+    j.value("ticks", static_cast<long long>(hand.counters().ticks));
+    j.value("max_force_n", hand.max_force_n());
+    j.value("missed_deadlines", static_cast<long long>(hand.counters().missed_deadlines));
+    j.value("watchdog_events", static_cast<long long>(hand.counters().watchdog_events));
+    j.value("device_faults", static_cast<long long>(hand.counters().device_faults));
+    j.end_object();
+  }
+  j.end_array();
   j.value("renderer", frames.renderer_name());
   if (frames.error()) j.value("frames_error", *frames.error());
   if (engine.recorder()) j.value("recording", engine.recorder()->path());

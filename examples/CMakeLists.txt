@@ -40,6 +40,9 @@ endfunction()
 hapto_example(assembly hapto::engine hapto::device)
 add_test(NAME Example.Assembly COMMAND example_assembly)  # the default scene
 
+hapto_example(bimanual hapto::engine hapto::device)
+add_test(NAME Example.Bimanual COMMAND example_bimanual)  # scenes/bimanual.yaml
+
 hapto_example(custom_device hapto::engine hapto::device)
 add_test(NAME Example.CustomDevice COMMAND example_custom_device)
 

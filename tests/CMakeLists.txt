@@ -64,7 +64,7 @@ endif()
 # the install tree works for other CMake projects: install_tree installs into a scratch
 # prefix (emptied first); against it, with find_package(hapto), install_consumer configures,
 # builds and runs a tiny consumer, install_examples builds examples/ on its own and runs its
-# four Example.* tests
+# five Example.* tests
 set(install_test_dir ${PROJECT_BINARY_DIR}/install-test)
 add_test(NAME install_tree
          COMMAND ${CMAKE_COMMAND} -DBINARY_DIR=${PROJECT_BINARY_DIR} -DWORK_DIR=${install_test_dir}

@@ -108,6 +108,10 @@ class PyEngine {
   }
 
   void start() {
+    if (!scene_->model.def.more_hands.empty())
+      throw py::value_error(scene_->path + ": devices: hapto.Engine runs one device; a scene of " +
+                            std::to_string(1 + scene_->model.def.more_hands.size()) +
+                            " devices runs with `hapto run`");
     engine_ = std::make_unique<engine::Engine>(scene_->model, *device_, def_);
     engine_->set_trace_sink([this](const engine::HapticState& s) { trace_.add(s); });
   }
@@ -290,6 +294,20 @@ class PyEngine {
     for (std::size_t i = 0; soft && i < soft->size(); ++i)
       soft_max_m = std::max(soft_max_m, soft->max_displacement_m(i));
     d["soft_max_displacement_m"] = soft_max_m;
+    // every device, as `hapto run` lists them (here always the one)
+    py::list devices;
+    for (std::size_t i = 0; i < engine_->hand_count(); ++i) {
+      const engine::HapticLoop& hand = engine_->haptic(i);
+      py::dict h;
+      h["name"] = device_name_;
+      h["ticks"] = u(hand.counters().ticks);
+      h["max_force_n"] = hand.max_force_n();
+      h["missed_deadlines"] = u(hand.counters().missed_deadlines);
+      h["watchdog_events"] = u(hand.counters().watchdog_events);
+      h["device_faults"] = u(hand.counters().device_faults);
+      devices.append(h);
+    }
+    d["devices"] = devices;
     d["renderer"] = "";
     d["stopped_by_signal"] = interrupted_;
     d["out_dir"] = py::none();  // nothing is written

@@ -248,34 +248,41 @@ void Renderer::draw_scene(const std::vector<ModelObject>& list,
   }
 }
 
+void Renderer::draw_tool(const ToolMarks& t, const RenderSnapshot& s) {
+  const OverlayDef& o = def_.overlay;
+  const MeshInfo solid;  // closed, default highlight
+  // cursor and proxy as small spheres, a line between them
+  if (s.show_cursor)
+    draw(*sphere_, 0, sphere_at(t.tool_position, o.cursor_radius), o.cursor_color, solid, false,
+         GL_TRIANGLES);
+  if (s.show_proxy)
+    draw(*sphere_, 0, sphere_at(t.proxy_position, o.proxy_radius), o.proxy_color, solid, false,
+         GL_TRIANGLES);
+  const Eigen::Vector3d link = t.proxy_position - t.tool_position;
+  if (s.show_cursor && s.show_proxy && link.norm() > 1e-9) {
+    draw(*line_, 0, along(t.tool_position, link, 1.0), o.link_color, solid, true, GL_LINES);
+  }
+  // the force as an arrow from the tool: a shaft and a cone head
+  const double length = t.force.norm() * o.force_scale;
+  if (s.show_force && t.force.norm() >= o.min_force && length > 0.0) {
+    const Eigen::Vector3d dir = t.force.normalized();
+    const double head = std::min(o.arrow_head_length, 0.5 * length);
+    const Eigen::Vector3d shaft_end = t.tool_position + dir * (length - head);
+    draw(*cylinder_, 0, along(t.tool_position, dir * (length - head), o.arrow_radius),
+         o.force_color, solid, false, GL_TRIANGLES);
+    draw(*cone_, 0, along(shaft_end, dir * head, o.arrow_head_radius), o.force_color, solid, false,
+         GL_TRIANGLES);
+  }
+}
+
 void Renderer::draw_overlay(const RenderSnapshot& s) {
   const OverlayDef& o = def_.overlay;
   const MeshInfo solid;  // closed, default highlight
   if (o.through_objects) context_.gl().Clear(GL_DEPTH_BUFFER_BIT);
 
-  // cursor and proxy as small spheres, a line between them
-  if (s.show_cursor)
-    draw(*sphere_, 0, sphere_at(s.tool_position, o.cursor_radius), o.cursor_color, solid, false,
-         GL_TRIANGLES);
-  if (s.show_proxy)
-    draw(*sphere_, 0, sphere_at(s.proxy_position, o.proxy_radius), o.proxy_color, solid, false,
-         GL_TRIANGLES);
-  const Eigen::Vector3d link = s.proxy_position - s.tool_position;
-  if (s.show_cursor && s.show_proxy && link.norm() > 1e-9) {
-    draw(*line_, 0, along(s.tool_position, link, 1.0), o.link_color, solid, true, GL_LINES);
-  }
-
-  // the force as an arrow from the tool: a shaft and a cone head
-  const double length = s.force.norm() * o.force_scale;
-  if (s.show_force && s.force.norm() >= o.min_force && length > 0.0) {
-    const Eigen::Vector3d dir = s.force.normalized();
-    const double head = std::min(o.arrow_head_length, 0.5 * length);
-    const Eigen::Vector3d shaft_end = s.tool_position + dir * (length - head);
-    draw(*cylinder_, 0, along(s.tool_position, dir * (length - head), o.arrow_radius),
-         o.force_color, solid, false, GL_TRIANGLES);
-    draw(*cone_, 0, along(shaft_end, dir * head, o.arrow_head_radius), o.force_color, solid, false,
-         GL_TRIANGLES);
-  }
+  // each hand's tool: the first's, then the others'
+  draw_tool({s.tool_position, s.proxy_position, s.force}, s);
+  for (const ToolMarks& t : s.more_tools) draw_tool(t, s);
 
   // contact points
   if (s.show_contacts) {

@@ -314,3 +314,32 @@ TEST(MainJob, EveryShippedSceneRunsItsScriptWithoutAFaultOrAWarning) {
 }
 
 }  // namespace
+
+namespace {
+
+// scenes/bimanual.yaml: two devices, each summarised under devices (name, ticks, max force,
+// missed deadlines, watchdog events); the top-level keys are the first device's; a run of
+// several devices is not recorded (refused before anything is written)
+TEST(MainJob, TwoDevicesAreEachSummarisedUnderDevices) {
+  const fs::path out = fs::temp_directory_path() / "hapto_run_bimanual";
+  const std::string scene = std::string(HAPTO_SOURCE_DIR) + "/scenes/bimanual.yaml";
+  const Result r = run("run " + scene + " --no-frames --json --force --out " + out.string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  const nlohmann::json j = nlohmann::json::parse(r.out.substr(0, r.out.find('\n')));
+  ASSERT_EQ(j.at("devices").size(), 2u) << r.out;
+  for (const auto& d : j.at("devices")) {
+    EXPECT_EQ(d.at("name"), "sim");
+    EXPECT_EQ(d.at("ticks"), j.at("ticks"));
+    EXPECT_GT(d.at("max_force_n").get<double>(), 0.5);  // each hand felt the box
+    EXPECT_EQ(d.at("missed_deadlines"), 0);
+    EXPECT_EQ(d.at("watchdog_events"), 0);
+  }
+  EXPECT_EQ(j.at("devices")[0].at("max_force_n"), j.at("max_force_n"));  // the first's
+  const Result rec = run("run " + scene + " --no-frames --force --out " + out.string() +
+                         " --record " + (out / "two.haptorec").string());
+  EXPECT_EQ(rec.status, 2) << rec.out;
+  EXPECT_NE(rec.out.find("--record"), std::string::npos) << rec.out;
+  fs::remove_all(out);
+}
+
+}  // namespace

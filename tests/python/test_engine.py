@@ -94,6 +94,8 @@ def test_bad_arguments():
         hapto.Engine(WALL, device=3)
     with pytest.raises(TypeError, match="scene"):
         hapto.Engine(3)
+    with pytest.raises(ValueError, match="devices: hapto.Engine runs one device"):
+        hapto.Engine(str(SOURCE_DIR / "scenes" / "bimanual.yaml"))
     e = hapto.Engine(WALL)
     with pytest.raises(ValueError, match="seconds"):
         e.run(-1.0)

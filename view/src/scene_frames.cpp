@@ -19,6 +19,11 @@ render::RenderSnapshot snapshot_of(const engine::FrameInput& in, const engine::S
   s.proxy_position = in.haptic.proxy_W;
   s.force = in.haptic.force_W;
   if (in.haptic.in_contact) s.contacts.push_back(in.haptic.proxy_W);
+  for (std::size_t i = 1; in.hands && i < in.hands->size(); ++i) {  // the other hands
+    const engine::HapticState& h = (*in.hands)[i];
+    s.more_tools.push_back({h.tool_W, h.proxy_W, h.force_W});
+    if (h.in_contact) s.contacts.push_back(h.proxy_W);
+  }
   s.camera = camera;
   if (in.poses && in.physics) {
     // bodies where the physics thread last put them

@@ -263,6 +263,7 @@ void HapticLoop::publish_stage(TickData& k) noexcept {
   state_.tool_v_W = k.v_W;
   state_.proxy_W = proxy_.position;
   state_.force_W = def_.workspace.rotation * k.F_D;
+  max_force_n_ = std::max(max_force_n_, state_.force_W.norm());
   state_.tau = joints ? joints->sent.tau : Eigen::Vector3d::Zero();
   state_.gripper_angle = k.sample.gripper_rad;
   state_.gripper_tau = joints ? joints->sent.gripper_tau : 0.0;

@@ -14,6 +14,12 @@ EngineDef engine_def_for(const SceneModel& scene) {
   d.haptic.rate_hz = scene.def.run.haptic_rate_hz;
   d.haptic.workspace = scene.def.workspace;
   d.haptic.passivity = scene.def.passivity;
+  for (const SceneHandDef& hand : scene.def.more_hands) {
+    HapticLoopDef loop = d.haptic;
+    loop.workspace = hand.workspace;
+    loop.passivity = hand.passivity;
+    d.more_hands.push_back(loop);
+  }
   d.physics_enabled = scene.def.physics.enabled;
   d.physics.step_s = scene.def.physics.step_s;
   d.physics.gravity = scene.def.physics.gravity_m_s2;
@@ -30,33 +36,69 @@ Engine::Engine(const SceneModel& scene, device::Device& joints, EngineDef def)
 
 Engine::Engine(const SceneModel& scene, std::unique_ptr<device::KinematicDevice> owned,
                device::HapticDevice* device, EngineDef def)
-    : scene_(scene),
-      owned_device_(std::move(owned)),
-      device_(device ? *device : *owned_device_),
-      def_(std::move(def)),
-      step_time_(std::make_unique<DurationHistogram>()) {
+    : scene_(scene), def_(std::move(def)), step_time_(std::make_unique<DurationHistogram>()) {
+  def_.more_hands.clear();  // one device: one hand
+  build_worlds();
+  device::HapticDevice& first = device ? *device : *owned;
+  add_hand(first, std::move(owned), def_.haptic);
+}
+
+Engine::Engine(const SceneModel& scene, const std::vector<device::HapticDevice*>& devices,
+               EngineDef def)
+    : scene_(scene), def_(std::move(def)), step_time_(std::make_unique<DurationHistogram>()) {
+  if (devices.size() != def_.more_hands.size() + 1) {
+    throw std::invalid_argument("Engine: " + std::to_string(devices.size()) + " devices for " +
+                                std::to_string(def_.more_hands.size() + 1) + " hands");
+  }
+  for (const device::HapticDevice* d : devices)
+    if (!d) throw std::invalid_argument("Engine: a null device");
+  build_worlds();
+  add_hand(*devices[0], nullptr, def_.haptic);
+  for (std::size_t i = 1; i < devices.size(); ++i) {
+    // every hand feels the same bodies and runs at the first's rate
+    HapticLoopDef loop = def_.more_hands[i - 1];
+    loop.bodies = def_.haptic.bodies;
+    loop.rate_hz = def_.haptic.rate_hz;
+    add_hand(*devices[i], nullptr, loop);
+  }
+}
+
+void Engine::build_worlds() {
   if (!(def_.frame_rate_hz >= 0.0 && def_.frame_rate_hz <= 1000.0)) {
     throw std::invalid_argument("EngineDef.frame_rate_hz must be within 0 .. 1000");
   }
-  // the physics world first: the haptic loop needs its bodies (a scene without dynamic
+  // the physics world first: the haptic loops need its bodies (a scene without dynamic
   // bodies has nothing for Bullet to move, so it gets none)
   bool any_dynamic = false;
   for (const ObjectDef& o : scene_.def.objects) any_dynamic = any_dynamic || o.body.dynamic;
   if (def_.physics_enabled && any_dynamic) {
     physics_ = std::make_unique<PhysicsWorld>(scene_, def_.physics);
     def_.haptic.bodies = physics_->haptic_links();
+    physics_->write_poses(poses_);
   } else {
     def_.haptic.bodies.clear();
   }
   // the soft bodies step on the same thread, beside Bullet
   if (def_.physics_enabled && !scene_.soft.empty()) soft_ = std::make_unique<SoftWorld>(scene_);
-  loop_ = std::make_unique<HapticLoop>(device_, HapticWorld(scene_.haptic_model), def_.haptic,
-                                       &exchange_);
+}
+
+void Engine::add_hand(device::HapticDevice& device, std::unique_ptr<device::KinematicDevice> owned,
+                      HapticLoopDef def) {
+  auto hand = std::make_unique<Hand>();
+  hand->owned = std::move(owned);
+  hand->device = &device;
+  hand->loop = std::make_unique<HapticLoop>(device, HapticWorld(scene_.haptic_model),
+                                            std::move(def), &hand->exchange);
   // the haptic side starts from the bodies' initial poses
-  if (physics_) {
-    physics_->write_poses(poses_);
-    exchange_.body_poses.write(poses_);
-  }
+  if (physics_) hand->exchange.body_poses.write(poses_);
+  hands_.push_back(std::move(hand));
+  hand_states_.resize(hands_.size());
+}
+
+bool Engine::stopped() const noexcept {
+  for (const auto& h : hands_)
+    if (!h->loop->ramped_down()) return false;
+  return true;
 }
 
 Engine::~Engine() {
@@ -73,7 +115,7 @@ void Engine::record(const std::string& path, const std::string& scene_file,
   h.physics_step_s = def_.physics.step_s;
   h.physics = physics_ != nullptr;
   recorder_ = std::make_unique<Recorder>(path, h);
-  loop_->set_recorder(recorder_.get());
+  haptic().set_recorder(recorder_.get());  // the first hand's ticks
   recording_now_.store(true);
 }
 
@@ -90,12 +132,22 @@ void Engine::drain_recording() noexcept {
 
 void Engine::physics_step() noexcept {
   const double t0 = monotonic_seconds();
-  // the impulse sums the hand has given so far; the step applies what is new
-  exchange_.body_impulses.read(impulses_);
+  // the impulse sums every hand has given so far, added (each a running sum, so their sum
+  // is the total's); the step applies what is new
+  for (std::size_t i = 0; i < hands_.size(); ++i) {
+    BodyImpulses& sums = i == 0 ? impulses_ : hand_impulses_;
+    hands_[i]->exchange.body_impulses.read(sums);
+    if (i == 0) continue;
+    impulses_.count = std::max(impulses_.count, sums.count);
+    for (int b = 0; b < sums.count; ++b) {
+      impulses_.linear[static_cast<std::size_t>(b)] += sums.linear[static_cast<std::size_t>(b)];
+      impulses_.angular[static_cast<std::size_t>(b)] += sums.angular[static_cast<std::size_t>(b)];
+    }
+  }
   if (physics_) {
     physics_->step(&impulses_);
     physics_->write_poses(poses_);
-    exchange_.body_poses.write(poses_);
+    for (const auto& h : hands_) h->exchange.body_poses.write(poses_);
   }
   if (soft_) soft_->step(haptic_state_);  // the hand's reaction as of the newest tick
   ++counters_.physics_steps;
@@ -106,7 +158,10 @@ void Engine::physics_step() noexcept {
 }
 
 void Engine::take_haptic_state() noexcept {
-  if (!exchange_.state.read(haptic_state_) || !trace_) return;
+  for (std::size_t i = 1; i < hands_.size(); ++i) hands_[i]->exchange.state.read(hand_states_[i]);
+  const bool fresh = hands_.front()->exchange.state.read(haptic_state_);
+  hand_states_.front() = haptic_state_;
+  if (!fresh || !trace_) return;
   try {
     trace_(haptic_state_);
   } catch (...) {
@@ -122,6 +177,7 @@ void Engine::maybe_frame(double t) noexcept {
   in.frame = counters_.frames++;
   in.t = t;
   in.haptic = haptic_state_;
+  in.hands = &hand_states_;
   in.poses = physics_ ? &poses_ : nullptr;
   in.physics = physics_.get();
   in.soft = soft_.get();
@@ -135,15 +191,18 @@ void Engine::maybe_frame(double t) noexcept {
 }
 
 void Engine::run_for(double seconds) {
-  if (!device_.advance(0.0)) {
-    throw std::logic_error("Engine::run_for needs a device on virtual time");
-  }
+  for (const auto& h : hands_)
+    if (!h->device->advance(0.0))
+      throw std::logic_error("Engine::run_for needs every device on virtual time");
   const double T = 1.0 / def_.haptic.rate_hz;
   const long ticks = std::lround(seconds / T);
   for (long k = 0; k < ticks; ++k) {
-    // a haptic tick, then every physics step whose time has come, then a frame if due
-    loop_->tick();
-    device_.advance(T);
+    // a haptic tick of each hand, then every physics step whose time has come, then a
+    // frame if due
+    for (const auto& h : hands_) {
+      h->loop->tick();
+      h->device->advance(T);
+    }
     t_virtual_ += T;
     take_haptic_state();
     while (steps_physics() && physics_t_ + def_.physics.step_s <= t_virtual_ + 1e-9) {
@@ -203,21 +262,23 @@ void Engine::stall_physics(double seconds) noexcept {
 }
 
 void Engine::start() {
-  loop_->start();
+  for (const auto& h : hands_) h->loop->start();
   stop_physics_.store(false);
   thread_ = std::thread([this] { physics_thread(); });
 }
 
 void Engine::stop() noexcept {
-  if (loop_->running()) {
-    // fade the force out first (bounded: the ramp, plus a margin)
-    loop_->request_ramp_down();
+  bool running = false;
+  for (const auto& h : hands_) running = running || h->loop->running();
+  if (running) {
+    // fade every hand's force out first (bounded: the ramp, plus a margin)
+    request_stop();
     const double until = monotonic_seconds() + def_.haptic.force_ramp_down_s + 0.5;
-    while (!loop_->ramped_down() && monotonic_seconds() < until) {
+    while (!stopped() && monotonic_seconds() < until) {
       sleep_until_seconds(monotonic_seconds() + 1e-3);
     }
   }
-  loop_->stop();
+  for (const auto& h : hands_) h->loop->stop();
   stop_physics_.store(true);
   if (thread_.joinable()) thread_.join();
   drain_recording();

@@ -46,24 +46,31 @@ device::HandDef scripted_hand(const RunDef& run) {
   return hand;
 }
 
+const RunDef& hand_run(const SceneDef& scene, std::size_t hand) {
+  return hand == 0 ? scene.run : scene.more_hands.at(hand - 1).run;
+}
+
 std::unique_ptr<device::SimDevice> open_scene_sim_device(const SceneModel& scene,
                                                          device::DeviceModel model,
-                                                         bool virtual_time) {
+                                                         bool virtual_time, std::size_t hand) {
+  const RunDef& run = hand_run(scene.def, hand);
   device::SimDef sd;
   sd.virtual_time = virtual_time;
-  if (!scene.def.run.hand.empty()) sd.start_position = scene.def.run.hand.front().position_m;
+  if (!run.hand.empty()) sd.start_position = run.hand.front().position_m;
   auto dev = std::make_unique<device::SimDevice>(std::move(model), sd);
   dev->open();
-  dev->set_hand(scripted_hand(scene.def.run));
+  dev->set_hand(scripted_hand(run));
   return dev;
 }
 
 std::unique_ptr<device::IdealDevice> open_scene_ideal_device(const SceneModel& scene,
-                                                             device::IdealDeviceDef def) {
-  if (!scene.def.run.hand.empty()) def.start_position = scene.def.run.hand.front().position_m;
+                                                             device::IdealDeviceDef def,
+                                                             std::size_t hand) {
+  const RunDef& run = hand_run(scene.def, hand);
+  if (!run.hand.empty()) def.start_position = run.hand.front().position_m;
   auto dev = std::make_unique<device::IdealDevice>(def);
   dev->open();
-  dev->set_hand(scripted_hand(scene.def.run));
+  dev->set_hand(scripted_hand(run));
   return dev;
 }
 

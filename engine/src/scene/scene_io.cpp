@@ -223,6 +223,48 @@ void read_object(MapReader o, ObjectDef& obj, std::vector<std::string>& warnings
   o.finish();
 }
 
+// a device's keys (name, workspace, passivity_control), not finished (devices[i] has more)
+void read_device(MapReader& d, std::string& name, SourceLocation& at, WorkspaceMap& workspace,
+                 PassivityControlDef& passivity) {
+  name = d.text_or("name", "sim");
+  check_device_name(d, name);
+  at = where(d, "name");
+  if (d.has("workspace")) {
+    MapReader ws = d.child("workspace");
+    workspace.scale = ws.number_or("scale", 1.0, 1e-3, 1e3, "");
+    if (ws.has("rotation_deg"))
+      workspace.rotation = rotation_deg(ws.vec3("rotation_deg", -360, 360, "deg"));
+    if (ws.has("offset_m")) workspace.offset = ws.vec3("offset_m", -kLen, kLen, "m");
+    ws.finish();
+  }
+  if (d.has("passivity_control")) {
+    MapReader pc = d.child("passivity_control");
+    passivity.enabled = pc.boolean_or("enabled", true);
+    passivity.max_damping_n_s_per_m = pc.number_or(
+        "max_damping_n_s_per_m", std::numeric_limits<double>::infinity(), 0.0, 1e6, "N s/m");
+    pc.finish();
+  }
+}
+
+// a scripted hand (run.hand, or devices[i].hand): its grip and its waypoints
+void read_hand(MapReader h, RunDef& run) {
+  run.hand_stiffness_n_per_m = h.number_or("stiffness_n_per_m", 300.0, 0.0, 1e5, "N/m");
+  run.hand_damping_n_s_per_m = h.number_or("damping_n_s_per_m", 8.0, 0.0, 1e3, "N s/m");
+  double last_t = -1.0;
+  for (MapReader& w : h.maps("trajectory")) {
+    HandWaypoint p;
+    p.t_s = w.number("t_s", 0.0, 86400.0, "s");
+    if (p.t_s <= last_t) w.fail("t_s", "waypoint times must increase");
+    last_t = p.t_s;
+    p.position_m = w.vec3("position_m", -kLen, kLen, "m");
+    p.at = where(w, "position_m");
+    p.gripper_force_n = w.number_or("gripper_force_n", 0.0, -20.0, 20.0, "N");
+    w.finish();
+    run.hand.push_back(p);
+  }
+  h.finish();
+}
+
 // a guidance fixture's guide: exactly one of line, polyline or plane
 void read_guide(MapReader g, GuidanceDef& guide) {
   const int shapes = int(g.has("line")) + int(g.has("polyline")) + int(g.has("plane"));
@@ -314,29 +356,35 @@ SceneDef parse_scene_text(const std::string& text, const std::string& file_name)
   }
   // virtual fixtures
   for (MapReader& f : root.maps("fixtures")) read_fixture(std::move(f), s);
-  // the device and its workspace in the world
+  // the device and its workspace in the world: one `device`, or a list of `devices`
   s.device_at = where(root, "device");
+  if (root.has("device") && root.has("devices"))
+    root.fail("devices", "give device or devices, not both");
   if (root.has("device")) {
     MapReader d = root.child("device");
-    s.device = d.text_or("name", "sim");
-    check_device_name(d, s.device);
-    s.device_at = where(d, "name");
-    if (d.has("workspace")) {
-      MapReader ws = d.child("workspace");
-      s.workspace.scale = ws.number_or("scale", 1.0, 1e-3, 1e3, "");
-      if (ws.has("rotation_deg"))
-        s.workspace.rotation = rotation_deg(ws.vec3("rotation_deg", -360, 360, "deg"));
-      if (ws.has("offset_m")) s.workspace.offset = ws.vec3("offset_m", -kLen, kLen, "m");
-      ws.finish();
-    }
-    if (d.has("passivity_control")) {
-      MapReader pc = d.child("passivity_control");
-      s.passivity.enabled = pc.boolean_or("enabled", true);
-      s.passivity.max_damping_n_s_per_m = pc.number_or(
-          "max_damping_n_s_per_m", std::numeric_limits<double>::infinity(), 0.0, 1e6, "N s/m");
-      pc.finish();
-    }
+    read_device(d, s.device, s.device_at, s.workspace, s.passivity);
     d.finish();
+  }
+  std::vector<MapReader> devices = root.maps("devices");
+  if (root.has("devices") && (devices.empty() || devices.size() > kMaxHands))
+    root.fail("devices", "lists 1 to " + std::to_string(kMaxHands) + " devices");
+  for (std::size_t i = 0; i < devices.size(); ++i) {
+    MapReader& d = devices[i];
+    SceneHandDef hand;
+    read_device(d, hand.device, hand.device_at, hand.workspace, hand.passivity);
+    if (d.has("hand")) read_hand(d.child("hand"), hand.run);
+    d.finish();
+    if (i == 0) {  // the first is the scene's device, as `device:` and `run.hand` give it
+      s.device = hand.device;
+      s.device_at = hand.device_at;
+      s.workspace = hand.workspace;
+      s.passivity = hand.passivity;
+      s.run.hand = hand.run.hand;
+      s.run.hand_stiffness_n_per_m = hand.run.hand_stiffness_n_per_m;
+      s.run.hand_damping_n_s_per_m = hand.run.hand_damping_n_s_per_m;
+    } else {
+      s.more_hands.push_back(std::move(hand));
+    }
   }
   // cameras and lights
   for (MapReader& c : root.maps("cameras")) {
@@ -387,24 +435,9 @@ SceneDef parse_scene_text(const std::string& text, const std::string& file_name)
     if (!(s.run.duration_s > 0.0)) r.fail("duration_s", "must be more than 0 s");
     s.run.haptic_rate_hz = r.number_or("haptic_rate_hz", 1000.0, 500.0, 4000.0, "Hz");
     s.run.frame_rate_hz = r.number_or("frame_rate_hz", 30.0, 1.0, 240.0, "Hz");
-    if (r.has("hand")) {
-      MapReader h = r.child("hand");
-      s.run.hand_stiffness_n_per_m = h.number_or("stiffness_n_per_m", 300.0, 0.0, 1e5, "N/m");
-      s.run.hand_damping_n_s_per_m = h.number_or("damping_n_s_per_m", 8.0, 0.0, 1e3, "N s/m");
-      double last_t = -1.0;
-      for (MapReader& w : h.maps("trajectory")) {
-        HandWaypoint p;
-        p.t_s = w.number("t_s", 0.0, 86400.0, "s");
-        if (p.t_s <= last_t) w.fail("t_s", "waypoint times must increase");
-        last_t = p.t_s;
-        p.position_m = w.vec3("position_m", -kLen, kLen, "m");
-        p.at = where(w, "position_m");
-        p.gripper_force_n = w.number_or("gripper_force_n", 0.0, -20.0, 20.0, "N");
-        w.finish();
-        s.run.hand.push_back(p);
-      }
-      h.finish();
-    }
+    if (r.has("hand") && !devices.empty())
+      r.fail("hand", "with devices:, each device's hand is devices[i].hand");
+    if (r.has("hand")) read_hand(r.child("hand"), s.run);
     r.finish();
   }
   root.finish();

@@ -276,7 +276,8 @@ SceneModel compile_scene(const SceneDef& def) {
     if (region.source == ObjectDef::Source::primitive) continue;
     SceneObjectInfo info;
     const TriangleMesh mesh = load_object_mesh(model, region, info, triangles);
-    wd.meshes.push_back({std::make_shared<const MeshBvh>(mesh), region.X_WO, haptic_material(def, region)});
+    wd.meshes.push_back(
+        {std::make_shared<const MeshBvh>(mesh), region.X_WO, haptic_material(def, region)});
   }
   for (std::size_t i = 0; i < def.objects.size(); ++i) {
     const ObjectDef& obj = def.objects[i];

@@ -170,12 +170,20 @@ struct ObjectVertices {
   std::vector<Eigen::Vector3f> positions{}, normals{};
 };
 
+// another hand's tool (two devices at once): drawn as the first's is
+struct ToolMarks {
+  Eigen::Vector3d tool_position = Eigen::Vector3d::Zero();
+  Eigen::Vector3d proxy_position = Eigen::Vector3d::Zero();
+  Eigen::Vector3d force = Eigen::Vector3d::Zero();
+};
+
 struct RenderSnapshot {
   std::vector<Eigen::Isometry3d> object_poses{};  // empty: the model's; else one per object
   Eigen::Vector3d tool_position = Eigen::Vector3d::Zero();   // device cursor [m]
   Eigen::Vector3d proxy_position = Eigen::Vector3d::Zero();  // proxy (god object) [m]
   Eigen::Vector3d force = Eigen::Vector3d::Zero();           // on the user [N], drawn at the tool
   std::vector<Eigen::Vector3d> contacts{};                   // contact points [m]
+  std::vector<ToolMarks> more_tools{};                       // the other hands' tools
   bool show_cursor = true, show_proxy = true, show_force = true, show_contacts = true;
   bool wireframe = false;  // the scene's objects and fixtures as lines (the overlay stays solid)
   int camera = 0;          // index into the model's cameras

@@ -79,6 +79,7 @@ class Renderer {
   void draw_scene(const std::vector<ModelObject>& list, const std::vector<Eigen::Isometry3d>* poses,
                   bool record_levels);
   void draw_overlay(const RenderSnapshot& snapshot);
+  void draw_tool(const ToolMarks& tool, const RenderSnapshot& snapshot);  // cursor, proxy, force
   void draw(const detail::MeshBuffers& mesh, std::size_t level, const Eigen::Affine3d& model,
             const Color& color, const MeshInfo& info, bool unlit, unsigned mode);
 

@@ -147,6 +147,8 @@ class HapticLoop {
   std::uint64_t device_faults_now() const noexcept {
     return faults_now_.load(std::memory_order_relaxed);
   }
+  // the largest force sent to the hand so far (the loop thread's, as counters()) [N]
+  double max_force_n() const noexcept { return max_force_n_; }
   // device time of the first tick the device served (-1 before it) [s]
   double first_tick_time() const noexcept { return t_start_; }
   const ProxyState& proxy() const noexcept { return proxy_; }
@@ -266,6 +268,7 @@ class HapticLoop {
   std::atomic<bool> ramped_down_{false};
   std::atomic<double> t_now_{0.0};
   std::atomic<std::uint64_t> ticks_now_{0};
+  double max_force_n_ = 0.0;
   std::atomic<std::uint64_t> faults_now_{0};
 
   std::thread thread_;

@@ -7,6 +7,11 @@
 // thread never waits, and a stalled physics thread only makes the bodies stand still for
 // the hand. In virtual time one thread runs both on a fixed interleaving (physics steps
 // as their time comes due after each haptic tick), which is repeatable bit for bit.
+//
+// Several operators at once (a scene's `devices:`): each device gets its own haptic loop,
+// proxy and exchange (its own thread in real time), all over the same haptic model. The
+// physics thread adds their impulse sums (running sums add without loss) and hands every
+// loop the same body poses.
 #pragma once
 
 #include <atomic>
@@ -14,6 +19,7 @@
 #include <memory>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "hapto/device/device.hpp"
 #include "hapto/engine/haptics/body_exchange.hpp"
@@ -27,20 +33,23 @@
 namespace hapto::engine {
 
 struct EngineDef {
-  HapticLoopDef haptic;  // see engine_def_for() for a scene's
+  HapticLoopDef haptic;                   // the first hand's; see engine_def_for() for a scene's
+  std::vector<HapticLoopDef> more_hands;  // the other hands' loops (their bodies are set here)
   PhysicsDef physics;
   bool physics_enabled = true;
   double frame_rate_hz = 30.0;  // frame sink calls per second (0: none)
 };
 
-// the scene's settings: haptic rate, workspace, physics step and gravity, frame rate
+// the scene's settings: haptic rate, workspace, physics step and gravity, frame rate; a
+// loop for each of the scene's other hands (its workspace and passivity control)
 EngineDef engine_def_for(const SceneModel& scene);
 
 // what the physics/graphics thread hands the frame sink
 struct FrameInput {
   std::uint64_t frame = 0;
-  double t = 0.0;  // physics time [s]
-  HapticState haptic;
+  double t = 0.0;                                   // physics time [s]
+  HapticState haptic;                               // the first hand's
+  const std::vector<HapticState>* hands = nullptr;  // every hand's, the first's first
   const BodyPoses* poses = nullptr;
   const PhysicsWorld* physics = nullptr;  // for body names and links (read only)
   const SoftWorld* soft = nullptr;        // the soft bodies now (read only; same thread)
@@ -59,6 +68,9 @@ class Engine {
   // one (the delta) run through a KinematicDevice made from def.haptic
   Engine(const SceneModel& scene, device::HapticDevice& device, EngineDef def);
   Engine(const SceneModel& scene, device::Device& joints, EngineDef def);
+  // several hands: devices[0] on def.haptic, devices[i] on def.more_hands[i - 1]; throws
+  // std::invalid_argument when the counts differ or a device is null
+  Engine(const SceneModel& scene, const std::vector<device::HapticDevice*>& devices, EngineDef def);
   ~Engine();
   Engine(const Engine&) = delete;
   Engine& operator=(const Engine&) = delete;
@@ -80,11 +92,17 @@ class Engine {
   void start();
   void stop() noexcept;
   // ask for a stop from anywhere (a signal handler may call it: it only stores a flag)
-  void request_stop() noexcept { loop_->request_ramp_down(); }
-  bool stopped() const noexcept { return loop_->ramped_down(); }
+  void request_stop() noexcept {
+    for (const auto& h : hands_) h->loop->request_ramp_down();
+  }
+  bool stopped() const noexcept;  // every hand's force faded out
 
-  HapticLoop& haptic() noexcept { return *loop_; }
-  const HapticLoop& haptic() const noexcept { return *loop_; }
+  // the first hand's loop, and each hand's
+  HapticLoop& haptic() noexcept { return *hands_.front()->loop; }
+  const HapticLoop& haptic() const noexcept { return *hands_.front()->loop; }
+  std::size_t hand_count() const noexcept { return hands_.size(); }
+  HapticLoop& haptic(std::size_t hand) noexcept { return *hands_.at(hand)->loop; }
+  const HapticLoop& haptic(std::size_t hand) const noexcept { return *hands_.at(hand)->loop; }
   PhysicsWorld* physics() noexcept { return physics_.get(); }
   const PhysicsWorld* physics() const noexcept { return physics_.get(); }
   // the soft bodies (null when the scene has none or physics is off); read after stop()
@@ -120,17 +138,25 @@ class Engine {
   void stall_physics(double seconds) noexcept;  // the injected stall, ended by a stop
   void drain_recording() noexcept;
 
+  // one operator's device and loop, and the mailboxes between it and the physics thread
+  struct Hand {
+    std::unique_ptr<device::KinematicDevice> owned;  // over a joint-level device
+    device::HapticDevice* device = nullptr;
+    HapticExchange exchange;
+    std::unique_ptr<HapticLoop> loop;
+  };
+
   Engine(const SceneModel& scene, std::unique_ptr<device::KinematicDevice> owned,
          device::HapticDevice* device, EngineDef def);
+  void add_hand(device::HapticDevice& device, std::unique_ptr<device::KinematicDevice> owned,
+                HapticLoopDef def);
+  void build_worlds();  // Bullet and the soft bodies, before any hand
 
   const SceneModel& scene_;
-  std::unique_ptr<device::KinematicDevice> owned_device_;  // over a joint-level device
-  device::HapticDevice& device_;
   EngineDef def_;
   std::unique_ptr<PhysicsWorld> physics_;
   std::unique_ptr<SoftWorld> soft_;
-  HapticExchange exchange_;  // every mailbox between the two threads
-  std::unique_ptr<HapticLoop> loop_;
+  std::vector<std::unique_ptr<Hand>> hands_;  // the first is the scene's device
   std::unique_ptr<DurationHistogram> step_time_;
   std::unique_ptr<Recorder> recorder_;
   std::string recording_error_;
@@ -139,9 +165,11 @@ class Engine {
   std::function<void(const HapticState&)> trace_;
   EngineCounters counters_;
   // physics-thread state
-  BodyImpulses impulses_;
+  BodyImpulses impulses_;  // every hand's sums added
+  BodyImpulses hand_impulses_;
   BodyPoses poses_;
-  HapticState haptic_state_;
+  HapticState haptic_state_;              // the first hand's newest
+  std::vector<HapticState> hand_states_;  // each hand's newest
   double next_frame_t_ = 0.0;
   double t_virtual_ = 0.0;
   double physics_t_ = 0.0;  // physics steps taken times the step [s]

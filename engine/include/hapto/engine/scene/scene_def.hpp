@@ -128,6 +128,18 @@ struct PhysicsSceneDef {
   Eigen::Vector3d gravity_m_s2{0.0, 0.0, -9.81};
 };
 
+// a scene's `devices:` beyond the first: another operator's device, where its workspace
+// sits in the world, and its scripted hand (the first device is SceneDef's device,
+// workspace, passivity and run.hand, whether written as `device:` or `devices[0]`)
+inline constexpr std::size_t kMaxHands = 4;
+struct SceneHandDef {
+  std::string device = "sim";
+  SourceLocation device_at;  // where its name was written
+  WorkspaceMap workspace;
+  PassivityControlDef passivity;
+  RunDef run;  // its hand: waypoints, stiffness, damping (the other keys are the scene's)
+};
+
 struct SceneDef {
   std::string name;
   std::string file;        // the scene file
@@ -145,6 +157,7 @@ struct SceneDef {
   Eigen::Vector3d background{0.12, 0.13, 0.15};
   PhysicsSceneDef physics;
   RunDef run;
+  std::vector<SceneHandDef> more_hands;  // devices[1..]: the other hands
   // what the file says that loads but should be written otherwise (the old spelling
   // `colour`), located like an error: FILE:LINE:COLUMN: field: what. compile_scene starts
   // SceneModel::warnings with these.

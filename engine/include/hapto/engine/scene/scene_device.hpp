@@ -15,15 +15,21 @@ namespace hapto::engine {
 // inactive hand (the device stays free) when the scene has none
 device::HandDef scripted_hand(const RunDef& run);
 
+// the scripted hand of the scene's hand `hand` (0: run.hand; i: more_hands[i - 1]);
+// std::out_of_range past the scene's hands
+const RunDef& hand_run(const SceneDef& scene, std::size_t hand);
+
 // the simulated `model`, opened, started at the hand's first waypoint and held by the
-// scene's scripted hand, on virtual time (or the wall clock)
+// scene's scripted hand (of its hand `hand`), on virtual time (or the wall clock)
 std::unique_ptr<device::SimDevice> open_scene_sim_device(const SceneModel& scene,
                                                          device::DeviceModel model,
-                                                         bool virtual_time = true);
+                                                         bool virtual_time = true,
+                                                         std::size_t hand = 0);
 
 // the ideal Cartesian device of `def`, opened, started at the hand's first waypoint and
-// held by the scene's scripted hand
+// held by the scene's scripted hand (of its hand `hand`)
 std::unique_ptr<device::IdealDevice> open_scene_ideal_device(const SceneModel& scene,
-                                                             device::IdealDeviceDef def = {});
+                                                             device::IdealDeviceDef def = {},
+                                                             std::size_t hand = 0);
 
 }  // namespace hapto::engine

@@ -31,8 +31,8 @@ struct SceneObjectInfo {
 struct SceneModel {
   SceneDef def;
   std::shared_ptr<const HapticModel> haptic_model;
-  std::vector<SceneObjectInfo> objects;  // as in def.objects
-  std::vector<std::string> warnings;     // FILE:LINE:COLUMN: message
+  std::vector<SceneObjectInfo> objects;                      // as in def.objects
+  std::vector<std::string> warnings;                         // FILE:LINE:COLUMN: message
   std::vector<std::shared_ptr<const SoftObjectModel>> soft;  // the soft objects (scene_soft.hpp)
 };
 
