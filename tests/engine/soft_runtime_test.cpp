@@ -7,6 +7,7 @@
 // Boussinesq estimate for the force the hand put on it, spread over the loaded patch), and
 // after the hand lifts it springs back. A step_s of twice the physics step steps it half as
 // often. A body that blows up is frozen, counted once, and what it hands out stays finite.
+// Two hands on one body add their reactions, each denting it under its own contact.
 #include <cmath>
 #include <cstdio>
 
@@ -120,6 +121,38 @@ TEST(SoftRuntime, ABlowUpIsFrozenCountedAndNothingNonFiniteLeaves) {
   hand.force_W = Eigen::Vector3d(0, 0, std::nan(""));
   world.step(hand);
   EXPECT_TRUE(world.hand_force_n(0).isZero());
+}
+
+// two hands at once (issue 19): each hand's reaction goes to the body it touches, and two
+// hands on one body add up; each dents the body under its own contact
+TEST(SoftRuntime, TwoHandsPressingOneBodyAddTheirReactions) {
+  const SceneModel scene = soft_block();
+  SoftWorld world(scene);
+  const SoftObjectModel& m = world.model(0);
+  Eigen::Vector3d lo = m.mesh.nodes()[0], hi = lo;
+  for (const Eigen::Vector3d& p : m.mesh.nodes()) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  const Eigen::Vector3d centre = 0.5 * (lo + hi);
+  // two contacts on the top face, a quarter of the block apart from its centre either way
+  HapticState hands[2];
+  for (int i = 0; i < 2; ++i) {
+    hands[i].in_contact = true;
+    hands[i].proxy_W =
+        Eigen::Vector3d(centre.x() + (i ? 0.25 : -0.25) * (hi.x() - lo.x()), centre.y(), hi.z());
+    hands[i].force_W = Eigen::Vector3d(0.0, 0.0, i ? 0.3 : 0.5);  // pushed up: they press down
+  }
+  const std::size_t under_a = nearest_node(m, hands[0].proxy_W);
+  const std::size_t under_b = nearest_node(m, hands[1].proxy_W);
+  for (int k = 0; k < 100; ++k) world.step(hands, 2);
+  EXPECT_NEAR((world.hand_force_n(0) - Eigen::Vector3d(0, 0, -0.8)).norm(), 0.0, 1e-12);
+  EXPECT_LT(world.body(0).position(under_a).z(), m.mesh.nodes()[under_a].z() - 1e-5);
+  EXPECT_LT(world.body(0).position(under_b).z(), m.mesh.nodes()[under_b].z() - 1e-5);
+  // the harder press dents deeper
+  EXPECT_LT(world.body(0).position(under_a).z() - m.mesh.nodes()[under_a].z(),
+            world.body(0).position(under_b).z() - m.mesh.nodes()[under_b].z());
+  // one hand lifts: only the other's reaction is held from the body's next step on
+  hands[1].in_contact = false;
+  for (int k = 0; k < m.physics_steps_per_step; ++k) world.step(hands, 2);
+  EXPECT_NEAR((world.hand_force_n(0) - Eigen::Vector3d(0, 0, -0.5)).norm(), 0.0, 1e-12);
 }
 
 }  // namespace

@@ -149,7 +149,8 @@ void Engine::physics_step() noexcept {
     physics_->write_poses(poses_);
     for (const auto& h : hands_) h->exchange.body_poses.write(poses_);
   }
-  if (soft_) soft_->step(haptic_state_);  // the hand's reaction as of the newest tick
+  // every hand's reaction as of its newest tick
+  if (soft_) soft_->step(hand_states_.data(), hand_states_.size());
   ++counters_.physics_steps;
   physics_t_ += def_.physics.step_s;
   steps_now_.store(counters_.physics_steps, std::memory_order_relaxed);

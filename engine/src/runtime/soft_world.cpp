@@ -21,65 +21,71 @@ SoftWorld::SoftWorld(const SceneModel& scene) : step_time_(std::make_unique<Dura
     Body b;
     b.model = m;
     b.body = make_soft_body(*m);
+    b.node_f.assign(m->mesh.node_count(), Eigen::Vector3d::Zero());
     bodies_.push_back(std::move(b));
   }
 }
 
 SoftWorld::~SoftWorld() = default;
 
-void SoftWorld::apply_hand(const HapticState& hand) noexcept {
-  // the body whose rest nodes are nearest the proxy, if one is within a cell
-  int touched = -1;
-  if (hand.in_contact && hand.proxy_W.allFinite() && hand.force_W.allFinite()) {
-    double best = std::numeric_limits<double>::infinity();
-    for (std::size_t i = 0; i < bodies_.size(); ++i) {
-      const SoftObjectModel& m = *bodies_[i].model;
-      for (const Eigen::Vector3d& p : m.mesh.nodes()) {
-        const double d = (p - hand.proxy_W).norm();
-        if (d < best && d <= kTouchCells * m.node_spacing_m) {
-          best = d;
-          touched = static_cast<int>(i);
-        }
-      }
+void SoftWorld::clear_hands() noexcept {
+  for (Body& b : bodies_) {
+    for (std::uint32_t n : b.loaded) {
+      b.body->set_external_force(n, Eigen::Vector3d::Zero());
+      b.node_f[n].setZero();
     }
-  }
-  for (std::size_t i = 0; i < bodies_.size(); ++i) {
-    Body& b = bodies_[i];
-    for (std::uint32_t n : b.loaded) b.body->set_external_force(n, Eigen::Vector3d::Zero());
     b.loaded.clear();
     b.hand_f.setZero();
-    if (static_cast<int>(i) != touched) continue;
-    // weights falling linearly to zero at the spread radius, over the free nodes
-    const SoftObjectModel& m = *b.model;
-    const double r = kSpreadCells * m.node_spacing_m;
-    std::vector<double> w;
-    double sum = 0.0;
-    for (std::size_t n = 0; n < m.mesh.node_count(); ++n) {
-      const double d = (m.mesh.nodes()[n] - hand.proxy_W).norm();
-      if (d >= r || b.body->is_fixed(n)) continue;
-      b.loaded.push_back(static_cast<std::uint32_t>(n));
-      w.push_back(1.0 - d / r);
-      sum += w.back();
-    }
-    if (sum <= 0.0) {
-      b.loaded.clear();
-      continue;
-    }
-    b.hand_f = -hand.force_W;  // the reaction: what the hand pushes the body with
-    for (std::size_t k = 0; k < b.loaded.size(); ++k) {
-      b.body->set_external_force(b.loaded[k], (w[k] / sum) * b.hand_f);
-    }
   }
 }
 
-void SoftWorld::step(const HapticState& hand) noexcept {
+void SoftWorld::add_hand(const HapticState& hand) noexcept {
+  // the body whose rest nodes are nearest the proxy, if one is within a cell
+  if (!hand.in_contact || !hand.proxy_W.allFinite() || !hand.force_W.allFinite()) return;
+  Body* touched = nullptr;
+  double best = std::numeric_limits<double>::infinity();
+  for (Body& b : bodies_) {
+    for (const Eigen::Vector3d& p : b.model->mesh.nodes()) {
+      const double d = (p - hand.proxy_W).norm();
+      if (d < best && d <= kTouchCells * b.model->node_spacing_m) {
+        best = d;
+        touched = &b;
+      }
+    }
+  }
+  if (!touched) return;
+  // weights falling linearly to zero at the spread radius, over the free nodes
+  Body& b = *touched;
+  const SoftObjectModel& m = *b.model;
+  const double r = kSpreadCells * m.node_spacing_m;
+  double sum = 0.0;
+  for (std::size_t n = 0; n < m.mesh.node_count(); ++n) {
+    const double d = (m.mesh.nodes()[n] - hand.proxy_W).norm();
+    if (d < r && !b.body->is_fixed(n)) sum += 1.0 - d / r;
+  }
+  if (sum <= 0.0) return;
+  const Eigen::Vector3d f = -hand.force_W;  // the reaction: what the hand pushes the body with
+  b.hand_f += f;
+  for (std::size_t n = 0; n < m.mesh.node_count(); ++n) {
+    const double d = (m.mesh.nodes()[n] - hand.proxy_W).norm();
+    if (d >= r || b.body->is_fixed(n)) continue;
+    if (b.node_f[n].isZero(0.0)) b.loaded.push_back(static_cast<std::uint32_t>(n));
+    b.node_f[n] += ((1.0 - d / r) / sum) * f;
+    b.body->set_external_force(n, b.node_f[n]);
+  }
+}
+
+void SoftWorld::step(const HapticState& hand) noexcept { step(&hand, 1); }
+
+void SoftWorld::step(const HapticState* hands, std::size_t count) noexcept {
   ++steps_;
   bool applied = false;
   for (Body& b : bodies_) {
     const SoftObjectModel& m = *b.model;
     if (steps_ % static_cast<std::uint64_t>(m.physics_steps_per_step) != 0) continue;
-    if (!applied) {
-      apply_hand(hand);
+    if (!applied) {  // every hand's reaction, added where two press one body
+      clear_hands();
+      for (std::size_t i = 0; i < count; ++i) add_hand(hands[i]);
       applied = true;
     }
     if (b.body->frozen()) continue;
