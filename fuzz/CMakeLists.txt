@@ -22,6 +22,7 @@ add_library(hapto_fuzz_code STATIC
   ${PROJECT_SOURCE_DIR}/device/src/device_spec.cpp
   ${PROJECT_SOURCE_DIR}/device/src/serial/protocol.cpp
   ${PROJECT_SOURCE_DIR}/engine/src/scene/scene_io.cpp
+  ${PROJECT_SOURCE_DIR}/engine/src/scene/scene_soft_io.cpp
   ${PROJECT_SOURCE_DIR}/engine/src/scene/asset_files.cpp
   ${PROJECT_SOURCE_DIR}/engine/src/scene/mesh_import.cpp
   ${PROJECT_SOURCE_DIR}/engine/src/scene/mesh_import_clean.cpp

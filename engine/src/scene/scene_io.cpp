@@ -7,6 +7,7 @@
 #include "hapto/device/device_spec.hpp"
 #include "hapto/engine/scene/scene_def.hpp"
 #include "hapto/engine/scene/soft_object_def.hpp"
+#include "scene_located.hpp"
 
 namespace hapto::engine {
 
@@ -24,12 +25,7 @@ Eigen::Matrix3d rotation_deg(const Eigen::Vector3d& deg) {
       .toRotationMatrix();
 }
 
-// where key (or the map itself, when key is empty or absent) was written
-SourceLocation where(const MapReader& m, const std::string& key) {
-  SourceLocation at{m.file(), 0, 0, key.empty() ? m.path() : m.path() + "." + key};
-  m.locate(key, at.line, at.column);
-  return at;
-}
+using detail::where;
 
 // a device name device::parse_device_spec takes (sim, sim:MODEL.yaml, ideal, serial:PATH)
 void check_device_name(const MapReader& d, const std::string& name) {

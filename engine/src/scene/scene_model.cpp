@@ -12,19 +12,14 @@
 #include "hapto/engine/geometry/mass_properties.hpp"
 #include "hapto/engine/haptics/body_exchange.hpp"
 #include "hapto/engine/scene/texture_check.hpp"
+#include "scene_located.hpp"
 
 namespace hapto::engine {
 
 namespace {
 
-InputError located(const SourceLocation& at, const std::string& what) {
-  return InputError(at.file, at.line, at.column, at.field, what);
-}
-
-// a warning reads like an error: FILE:LINE:COLUMN: FIELD: what
-void warn(SceneModel& model, const SourceLocation& at, const std::string& what) {
-  model.warnings.push_back(located(at, what).what());
-}
+using detail::located;
+using detail::warn;
 
 // total + n triangles, or InputError at `at` when that leaves the scene's budget
 std::size_t charge_triangles(std::size_t total, std::size_t n, const ObjectDef& obj,

@@ -11,18 +11,14 @@
 #include "hapto/engine/scene/scene_model.hpp"
 #include "hapto/engine/scene/soft_object_def.hpp"
 #include "hapto/engine/soft/volume_mesh_file.hpp"
+#include "scene_located.hpp"
 
 namespace hapto::engine {
 
 namespace {
 
-InputError located(const SourceLocation& at, const std::string& what) {
-  return InputError(at.file, at.line, at.column, at.field, what);
-}
-
-void warn(SceneModel& model, const SourceLocation& at, const std::string& what) {
-  model.warnings.push_back(located(at, what).what());
-}
+using detail::located;
+using detail::warn;
 
 TriangleMesh transformed(const TriangleMesh& m, const Eigen::Isometry3d& X) {
   TriangleMesh out = m;

@@ -4,6 +4,7 @@
 
 #include "hapto/core/yaml_reader.hpp"
 #include "hapto/engine/scene/soft_object_def.hpp"
+#include "scene_located.hpp"
 
 namespace hapto::engine {
 
@@ -14,11 +15,7 @@ constexpr double kPi = 3.14159265358979323846;
 // `damping` is the damping ratio of a mode at this frequency; it sets Rayleigh's beta
 constexpr double kDampingFrequencyHz = 10.0;
 
-SourceLocation where(const MapReader& m, const std::string& key) {
-  SourceLocation at{m.file(), 0, 0, key.empty() ? m.path() : m.path() + "." + key};
-  m.locate(key, at.line, at.column);
-  return at;
-}
+using detail::where;
 
 // E and nu of the body or an inclusion, bounded as tissue and rubber are
 double read_youngs(MapReader& m) { return m.number("youngs_modulus_pa", 10.0, 1e9, "Pa"); }
