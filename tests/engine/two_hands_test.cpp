@@ -157,6 +157,19 @@ TEST(TwoHands, DevicesAreParsedEachWithItsHandAndBadOnesRefused) {
                  "run.hand", 5);
   expect_refused("name: t\ndevices:\n  - { name: sim, hands: 2 }\n", "devices[0]", 3);
   expect_refused("name: t\ndevices: []\n", "devices", 2);
+  // the second hand's start out of its device's reach: refused where it was written
+  try {
+    (void)compile_scene(parse_scene_text(
+        "name: t\ndevices:\n  - { name: sim }\n  - name: sim\n    hand:\n      trajectory:\n"
+        "        - { t_s: 0, position_m: [0.5, 0, 0] }\n",
+        "d.yaml"));
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("d.yaml:7:33:"), std::string::npos) << what;
+    EXPECT_NE(what.find("devices[1].hand.trajectory[0].position_m"), std::string::npos) << what;
+    EXPECT_NE(what.find("cannot reach the hand's start"), std::string::npos) << what;
+  }
 }
 
 }  // namespace

@@ -52,10 +52,10 @@ std::size_t stl_header_triangles(const std::string& path) {
 
 // a simulated device's model loads, and the device starts where the scripted hand's first
 // waypoint is: it must reach it; a later waypoint it cannot reach is a warning
-void check_simulated_device(SceneModel& scene) {
-  const std::optional<device::DeviceModel> model = simulated_device_model(scene.def.device);
+void check_hand_reach(SceneModel& scene, const std::string& device,
+                      const std::vector<HandWaypoint>& hand) {
+  const std::optional<device::DeviceModel> model = simulated_device_model(device);
   if (!model) return;
-  const std::vector<HandWaypoint>& hand = scene.def.run.hand;
   for (std::size_t k = 0; k < hand.size(); ++k) {
     const Eigen::Vector3d& p = hand[k].position_m;
     if (k == 0 && p.isZero()) continue;  // the simulated device starts at its centre then
@@ -68,6 +68,12 @@ void check_simulated_device(SceneModel& scene) {
          "the device cannot reach this waypoint" + why +
              ": the scripted hand pulls the handle against its limits");
   }
+}
+
+// every simulated device's scripted hand: its start reachable, each later waypoint warned of
+void check_simulated_device(SceneModel& scene) {
+  check_hand_reach(scene, scene.def.device, scene.def.run.hand);
+  for (const SceneHandDef& h : scene.def.more_hands) check_hand_reach(scene, h.device, h.run.hand);
 }
 
 // a dynamic mesh body needs a volume for its mass and inertia
