@@ -13,7 +13,8 @@ hapto_test(engine_tests hapto::engine
   run_health_test.cpp)
 
 # the dual-rate engine: Bullet beside the haptic loop, recording and replay
-hapto_test(dual_rate_tests hapto::engine dual_rate_test.cpp peg_guidance_test.cpp two_hands_test.cpp)
+hapto_test(dual_rate_tests hapto::engine dual_rate_test.cpp peg_guidance_test.cpp two_hands_test.cpp
+           two_hands_replay_test.cpp)
 
 # its own binary: it replaces the global operator new to count allocations
 hapto_test(tick_alloc_tests hapto::engine tick_alloc_test.cpp)

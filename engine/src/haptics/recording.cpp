@@ -2,16 +2,20 @@
 //
 // "HAPTOREC" u32 version, then the header (strings as u32 length + bytes, doubles, u8),
 // then records: u8 tag ('T' tick at the joints, 'C' tick of a Cartesian device, 'S' step)
-// and its fields in a fixed order. Version 2 added 'C'; version 1 files read unchanged.
+// and its fields in a fixed order. Version 2 added 'C'; version 3 the header's hand, hands
+// (u32 each) and run_id (u64) after physics, for a run of several hands (one file each);
+// version 1 and 2 files read unchanged (hand 0 of 1).
 #include "hapto/engine/haptics/recording.hpp"
 
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <stdexcept>
 
 #include "hapto/core/input_files.hpp"
@@ -21,8 +25,10 @@ namespace hapto::engine {
 namespace {
 
 constexpr char kMagic[8] = {'H', 'A', 'P', 'T', 'O', 'R', 'E', 'C'};
-constexpr std::uint32_t kVersion = 2;
+constexpr std::uint32_t kVersion = 3;
 constexpr std::uint32_t kOldestVersion = 1;  // the versions this build reads
+// the most hands a recording holds (a scene lists at most kMaxHands; this is the file's)
+constexpr std::uint32_t kMaxRecordedHands = 64;
 // the largest recording read back: 6 h at 1 kHz [bytes]
 constexpr std::uintmax_t kMaxRecordingBytes = std::uintmax_t{4} << 30;
 
@@ -160,6 +166,9 @@ Recorder::Recorder(const std::string& path, const RecordingHeader& h) : path_(pa
   put(&h.physics_step_s, 8);
   const std::uint8_t physics = h.physics ? 1 : 0;
   put(&physics, 1);
+  put(&h.hand, 4);
+  put(&h.hands, 4);
+  put(&h.run_id, 8);
   if (std::fwrite(head.data(), 1, head.size(), file_) != head.size() || std::fflush(file_) != 0) {
     error_ = path + ": writing the recording failed: " + std::strerror(errno);
   }
@@ -217,6 +226,13 @@ bool Recorder::close() noexcept {
   return error_.empty();
 }
 
+void Recorder::discard() noexcept {
+  open_.store(false);
+  if (file_) std::fclose(file_);
+  file_ = nullptr;
+  if (!temp_path_.empty()) std::remove(temp_path_.c_str());
+}
+
 bool is_recording_file(const std::string& path) {
   std::FILE* f = written_in_place(path) ? nullptr : std::fopen(path.c_str(), "rb");
   if (!f) return false;
@@ -246,7 +262,22 @@ Recording read_recording(const std::string& path) {
   rec.header.haptic_rate_hz = r.get<double>();
   rec.header.physics_step_s = r.get<double>();
   rec.header.physics = r.get<std::uint8_t>() != 0;
+  if (version >= 3) {
+    rec.header.hand = r.get<std::uint32_t>();
+    rec.header.hands = r.get<std::uint32_t>();
+    rec.header.run_id = r.get<std::uint64_t>();
+  }
   if (!r.ok) throw InputError(path, 0, 0, "header", "cut short");
+  if (rec.header.hands < 1 || rec.header.hands > kMaxRecordedHands) {
+    throw InputError(path, 0, 0, "hands",
+                     std::to_string(rec.header.hands) + " is outside [1, " +
+                         std::to_string(kMaxRecordedHands) + "] (a corrupt recording)");
+  }
+  if (rec.header.hand >= rec.header.hands) {
+    throw InputError(path, 0, 0, "hand",
+                     std::to_string(rec.header.hand) + " of " + std::to_string(rec.header.hands) +
+                         " hands (a corrupt recording)");
+  }
   // the rates the engine accepts (HapticLoopDef.rate_hz, PhysicsDef.step_s)
   const auto check = [&](const char* field, double v, double lo, double hi, const char* unit) {
     if (!(std::isfinite(v) && v >= lo && v <= hi)) {
@@ -314,6 +345,99 @@ Recording read_recording(const std::string& path) {
     }
   }
   return rec;
+}
+
+std::string recording_hand_path(const std::string& path, std::size_t hand) {
+  if (hand == 0) return path;
+  const std::filesystem::path p(path);
+  const std::string name =
+      p.stem().string() + ".hand" + std::to_string(hand) + p.extension().string();
+  return (p.parent_path() / name).string();
+}
+
+namespace {
+
+// the first hand's file name for a file of hand `hand` named by recording_hand_path
+std::string first_hand_path(const std::string& path, std::uint32_t hand) {
+  const std::filesystem::path p(path);
+  std::string stem = p.stem().string();
+  const std::string tag = ".hand" + std::to_string(hand);
+  if (stem.size() > tag.size() && stem.compare(stem.size() - tag.size(), tag.size(), tag) == 0) {
+    stem.resize(stem.size() - tag.size());
+  }
+  return (p.parent_path() / (stem + p.extension().string())).string();
+}
+
+// hand i's header against the first's: one run, one scene, the same rates
+void check_sibling(const std::string& path, const std::string& first, const Recording& rec,
+                   const Recording& head, std::uint32_t hand) {
+  const RecordingHeader& h = rec.header;
+  const RecordingHeader& f = head.header;
+  const std::string of = " (" + first + " records " + std::to_string(f.hands) + " hands)";
+  if (h.hands != f.hands) {
+    throw InputError(path, 0, 0, "hands",
+                     std::to_string(h.hands) + " hands, not " + std::to_string(f.hands) +
+                         ": a file of another run" + of);
+  }
+  if (h.hand != hand) {
+    throw InputError(path, 0, 0, "hand",
+                     "hand " + std::to_string(h.hand) + "'s stream where hand " +
+                         std::to_string(hand) + "'s belongs" + of);
+  }
+  if (h.run_id != f.run_id) {
+    throw InputError(path, 0, 0, "run_id",
+                     "another run's (" + std::to_string(h.run_id) + ", " + first + "'s is " +
+                         std::to_string(f.run_id) + "): a file left from an earlier run");
+  }
+  if (h.scene != f.scene) {
+    throw InputError(path, 0, 0, "scene",
+                     "'" + h.scene + "', " + first + "'s is '" + f.scene + "'");
+  }
+  if (h.haptic_rate_hz != f.haptic_rate_hz || h.physics_step_s != f.physics_step_s ||
+      h.physics != f.physics) {
+    const char* field = h.haptic_rate_hz != f.haptic_rate_hz   ? "haptic_rate_hz"
+                        : h.physics_step_s != f.physics_step_s ? "physics_step_s"
+                                                               : "physics";
+    throw InputError(path, 0, 0, field, std::string("differs from ") + first + "'s");
+  }
+  // every file holds the same physics steps (one may hold a last few more)
+  const std::size_t n = std::min(rec.steps.size(), head.steps.size());
+  for (std::size_t k = 0; k < n; ++k) {
+    if (rec.steps[k].step != head.steps[k].step) {
+      throw InputError(path, 0, 0, "steps",
+                       "step record " + std::to_string(k) + " is step " +
+                           std::to_string(rec.steps[k].step) + ", " + first + "'s is step " +
+                           std::to_string(head.steps[k].step) + " (a corrupt recording)");
+    }
+  }
+}
+
+}  // namespace
+
+std::vector<Recording> read_recordings(const std::string& path) {
+  std::vector<Recording> hands;
+  hands.push_back(read_recording(path));
+  const RecordingHeader head = hands.front().header;
+  hands.reserve(head.hands);
+  if (head.hand != 0) {
+    throw InputError(path, 0, 0, "hand",
+                     "hand " + std::to_string(head.hand) + "'s stream of a recording of " +
+                         std::to_string(head.hands) + " hands: replay the first hand's file, " +
+                         first_hand_path(path, head.hand));
+  }
+  for (std::uint32_t i = 1; i < head.hands; ++i) {
+    const std::string sibling = recording_hand_path(path, i);
+    std::error_code ec;
+    if (!std::filesystem::exists(sibling, ec)) {
+      throw InputError(sibling, 0, 0, "recording",
+                       "missing: " + path + " records " + std::to_string(head.hands) +
+                           " hands, hand " + std::to_string(i) + "'s stream belongs here");
+    }
+    Recording rec = read_recording(sibling);
+    check_sibling(sibling, path, rec, hands.front(), i);
+    hands.push_back(std::move(rec));
+  }
+  return hands;
 }
 
 }  // namespace hapto::engine

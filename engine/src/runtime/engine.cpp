@@ -93,6 +93,7 @@ void Engine::add_hand(device::HapticDevice& device, std::unique_ptr<device::Kine
   if (physics_) hand->exchange.body_poses.write(poses_);
   hands_.push_back(std::move(hand));
   hand_states_.resize(hands_.size());
+  impulse_ticks_.resize(hands_.size());
 }
 
 bool Engine::stopped() const noexcept {
@@ -103,31 +104,61 @@ bool Engine::stopped() const noexcept {
 
 Engine::~Engine() {
   stop();
-  if (recorder_) recorder_->close();
+  for (const auto& r : recorders_) r->close();
 }
 
 void Engine::record(const std::string& path, const std::string& scene_file,
                     const std::string& device_name) {
+  if (hands_.size() > 1) {
+    throw std::invalid_argument("Engine::record: " + std::to_string(hands_.size()) +
+                                " hands: give each hand's device name");
+  }
+  record(path, scene_file, std::vector<std::string>{device_name});
+}
+
+void Engine::record(const std::string& path, const std::string& scene_file,
+                    const std::vector<std::string>& device_names) {
+  if (device_names.size() != hands_.size()) {
+    throw std::invalid_argument("Engine::record: " + std::to_string(device_names.size()) +
+                                " device names for " + std::to_string(hands_.size()) + " hands");
+  }
   RecordingHeader h;
   h.scene = scene_file;
-  h.device = device_name;
   h.haptic_rate_hz = def_.haptic.rate_hz;
   h.physics_step_s = def_.physics.step_s;
   h.physics = physics_ != nullptr;
-  recorder_ = std::make_unique<Recorder>(path, h);
-  haptic().set_recorder(recorder_.get());  // the first hand's ticks
+  h.hands = static_cast<std::uint32_t>(hands_.size());
+  // the files of one run share an id (the clock's nanoseconds and this engine's address)
+  h.run_id = static_cast<std::uint64_t>(std::llround(monotonic_seconds() * 1e9)) ^
+             reinterpret_cast<std::uintptr_t>(this);
+  std::vector<std::unique_ptr<Recorder>> made;
+  try {
+    for (std::size_t i = 0; i < hands_.size(); ++i) {
+      h.hand = static_cast<std::uint32_t>(i);
+      h.device = device_names[i];
+      made.push_back(std::make_unique<Recorder>(recording_hand_path(path, i), h));
+    }
+  } catch (...) {
+    for (const auto& r : made) r->discard();  // none replaces an earlier recording
+    throw;
+  }
+  recorders_ = std::move(made);
+  for (std::size_t i = 0; i < hands_.size(); ++i)
+    hands_[i]->loop->set_recorder(recorders_[i].get());
   recording_now_.store(true);
 }
 
 void Engine::drain_recording() noexcept {
-  if (!recorder_ || !recording_error_.empty()) return;
-  if (end_recording_.exchange(false) && !recorder_->closed()) {
-    // the ticks and steps queued so far, then the file closed and renamed into place
-    if (!recorder_->close()) recording_error_ = recorder_->error();
+  if (recorders_.empty() || !recording_error_.empty()) return;
+  if (end_recording_.exchange(false) && !recorders_[0]->closed()) {
+    // the ticks and steps queued so far, then each file closed and renamed into place
+    for (const auto& r : recorders_)
+      if (!r->close() && recording_error_.empty()) recording_error_ = r->error();
     recording_now_.store(false);
     return;
   }
-  if (!recorder_->drain()) recording_error_ = recorder_->error();
+  for (const auto& r : recorders_)
+    if (!r->drain() && recording_error_.empty()) recording_error_ = r->error();
 }
 
 void Engine::physics_step() noexcept {
@@ -137,6 +168,7 @@ void Engine::physics_step() noexcept {
   for (std::size_t i = 0; i < hands_.size(); ++i) {
     BodyImpulses& sums = i == 0 ? impulses_ : hand_impulses_;
     hands_[i]->exchange.body_impulses.read(sums);
+    impulse_ticks_[i] = sums.tick;
     if (i == 0) continue;
     impulses_.count = std::max(impulses_.count, sums.count);
     for (int b = 0; b < sums.count; ++b) {
@@ -154,7 +186,8 @@ void Engine::physics_step() noexcept {
   ++counters_.physics_steps;
   physics_t_ += def_.physics.step_s;
   steps_now_.store(counters_.physics_steps, std::memory_order_relaxed);
-  if (recorder_ && physics_) recorder_->push_step({physics_->steps(), impulses_.tick});
+  for (std::size_t i = 0; physics_ && i < recorders_.size(); ++i)
+    recorders_[i]->push_step({physics_->steps(), impulse_ticks_[i]});
   step_time_->record(monotonic_seconds() - t0);
 }
 

@@ -8,6 +8,7 @@
 
 #include "hapto/core/errors.hpp"
 #include "hapto/device/device_spec.hpp"
+#include "hapto/device/kinematic_device.hpp"
 #include "hapto/device/model/model_io.hpp"
 
 namespace hapto::engine {
@@ -71,74 +72,193 @@ device::DeviceModel replay_device_model(const RecordingHeader& h) {
   return device::device_model_of(spec);
 }
 
-ReplayResult replay(const SceneModel& scene, const Recording& rec, EngineDef def) {
-  def.haptic.rate_hz = rec.header.haptic_rate_hz;
-  def.physics.step_s = rec.header.physics_step_s;
-  def.physics_enabled = rec.header.physics;
-  def.frame_rate_hz = 0.0;
-  // the device the recording was made on: at its joints, or Cartesian
-  const bool cartesian = !rec.ticks.empty() && rec.ticks.front().cartesian;
+namespace {
+
+// the recent history a replay keeps: impulse sums per tick, body poses per step
+constexpr std::size_t kHistory = 1u << 12;
+constexpr std::size_t kPoseHistory = 1u << 10;
+
+// one hand of a replay: its recorded stream, the device playing it, where it is
+struct ReplayHand {
+  const Recording* rec = nullptr;
+  bool cartesian = false;
   std::unique_ptr<ReplayDevice> joints;
   std::unique_ptr<ReplayToolDevice> tool;
-  std::unique_ptr<Engine> engine_owner;
-  if (cartesian) {
-    tool = std::make_unique<ReplayToolDevice>(rec.ticks);
-    engine_owner = std::make_unique<Engine>(scene, *tool, def);
-  } else {
-    joints = std::make_unique<ReplayDevice>(replay_device_model(rec.header), rec.ticks);
-    engine_owner = std::make_unique<Engine>(scene, *joints, def);
-  }
-  Engine& engine = *engine_owner;
-  HapticLoop& loop = engine.haptic();
-  PhysicsWorld* physics = engine.physics();
+  std::unique_ptr<device::KinematicDevice> kinematic;  // over joints
+  device::HapticDevice* device = nullptr;
+  HapticLoop* loop = nullptr;
+  std::vector<BodyImpulses> history = std::vector<BodyImpulses>(kHistory);
+  std::size_t next = 0;          // the next tick record
+  std::uint64_t last_tick = 0;   // the tick number last run (0: none)
+  std::uint64_t poses_step = 0;  // the step whose poses its mailbox holds
+  ReplayHandResult result;
+  bool done() const { return next >= rec->ticks.size(); }
+};
 
-  // the impulse sums of recent ticks, for the steps that read them
-  constexpr std::size_t kHistory = 1u << 12;
-  std::vector<BodyImpulses> history(kHistory);
-  history[0] = loop.bodies().impulses();  // tick 0: nothing given yet
-  BodyPoses poses;
+// the recorded tick: flags, the poses of its step, the tick, its command compared
+void replay_tick(ReplayHand& h, const TickRecord& r, const std::vector<BodyPoses>& poses,
+                 const PhysicsWorld* physics) {
+  if (r.flags & kRecordWatchdogBefore) h.loop->trip_watchdog();
+  if (r.flags & kRecordRampDown) h.loop->request_ramp_down();
+  if (physics && r.poses_step != h.poses_step && r.poses_step <= physics->steps()) {
+    if (r.poses_step + kPoseHistory <= physics->steps()) {
+      throw std::runtime_error("replay: a tick used body poses older than the history");
+    }
+    h.loop->exchange().body_poses.write(poses[r.poses_step % kPoseHistory]);
+    h.poses_step = r.poses_step;
+  }
+  h.loop->tick();
+  ++h.next;
+  h.last_tick = r.tick;
+  ++h.result.ticks;
+  h.history[r.tick % kHistory] = h.loop->bodies().impulses();
+  ReplayHandResult& out = h.result;
+  if (h.cartesian) {
+    const device::ToolCommand& sent = h.loop->last_command();
+    if (!same_bits(sent, r.tool_sent)) {
+      if (out.mismatches++ == 0) out.first_mismatch = r.tick;
+      out.max_force_difference =
+          std::max({out.max_force_difference, (sent.f_D - r.tool_sent.f_D).cwiseAbs().maxCoeff(),
+                    std::abs(sent.gripper_force_n - r.tool_sent.gripper_force_n)});
+    }
+    return;
+  }
+  const device::JointCommand& sent = h.joints->last_sent();
+  if (!same_bits(sent, r.sent)) {
+    if (out.mismatches++ == 0) out.first_mismatch = r.tick;
+    out.max_torque_difference =
+        std::max({out.max_torque_difference, (sent.tau - r.sent.tau).cwiseAbs().maxCoeff(),
+                  std::abs(sent.gripper_tau - r.sent.gripper_tau)});
+  }
+}
+
+ReplayResult replay_hands(const SceneModel& scene, const std::vector<const Recording*>& recs,
+                          EngineDef def) {
+  if (recs.empty() || recs.size() != def.more_hands.size() + 1) {
+    throw std::invalid_argument("replay: " + std::to_string(recs.size()) +
+                                " recorded hands for a scene of " +
+                                std::to_string(def.more_hands.size() + 1));
+  }
+  const RecordingHeader& head = recs.front()->header;
+  def.haptic.rate_hz = head.haptic_rate_hz;
+  def.physics.step_s = head.physics_step_s;
+  def.physics_enabled = head.physics;
+  def.frame_rate_hz = 0.0;
+  // each hand's device as recorded: at its joints (through the same KinematicDevice the
+  // run made), or Cartesian
+  std::vector<ReplayHand> hands(recs.size());
+  std::vector<device::HapticDevice*> devices;
+  for (std::size_t i = 0; i < recs.size(); ++i) {
+    ReplayHand& h = hands[i];
+    h.rec = recs[i];
+    h.cartesian = !h.rec->ticks.empty() && h.rec->ticks.front().cartesian;
+    if (h.cartesian) {
+      h.tool = std::make_unique<ReplayToolDevice>(h.rec->ticks);
+      h.device = h.tool.get();
+    } else {
+      h.joints = std::make_unique<ReplayDevice>(replay_device_model(h.rec->header), h.rec->ticks);
+      h.kinematic = std::make_unique<device::KinematicDevice>(
+          *h.joints, kinematic_def_of(i == 0 ? def.haptic : def.more_hands[i - 1]));
+      h.device = h.kinematic.get();
+    }
+    devices.push_back(h.device);
+  }
+  Engine engine(scene, devices, def);
+  PhysicsWorld* physics = engine.physics();
+  std::vector<BodyPoses> poses(physics ? kPoseHistory : 0);
+  if (physics) physics->write_poses(poses[0]);
+  for (std::size_t i = 0; i < hands.size(); ++i) {
+    hands[i].loop = &engine.haptic(i);
+    hands[i].history[0] = hands[i].loop->bodies().impulses();  // tick 0: nothing given yet
+  }
+  // the steps every file holds
+  std::size_t step_count = physics ? recs.front()->steps.size() : 0;
+  for (const Recording* r : recs) step_count = std::min(step_count, r->steps.size());
+
   ReplayResult out;
   std::size_t next_step = 0;
-  for (const TickRecord& r : rec.ticks) {
-    // what happened between the previous tick and this one
-    if (r.flags & kRecordWatchdogBefore) loop.trip_watchdog();
-    if (r.flags & kRecordRampDown) loop.request_ramp_down();
-    // the physics steps this tick's poses came from, each with the sums it applied
-    while (physics && physics->steps() < r.poses_step && next_step < rec.steps.size()) {
-      const StepRecord& s = rec.steps[next_step++];
-      if (s.impulses_tick + kHistory <= r.tick) {
-        throw std::runtime_error("replay: a physics step used impulses older than the history");
-      }
-      physics->step(&history[s.impulses_tick % kHistory]);
-      ++out.steps;
-      if (physics->steps() == r.poses_step) {
-        physics->write_poses(poses);
-        loop.exchange().body_poses.write(poses);
+  BodyImpulses sums;
+  const auto all_done = [&] {
+    for (const ReplayHand& h : hands)
+      if (!h.done()) return false;
+    return true;
+  };
+  while (!all_done()) {
+    bool progressed = false;
+    // every hand's ticks up to one that needs a step not taken yet (as long as there are
+    // steps to take: past the last, the ticks run on the poses there are)
+    for (ReplayHand& h : hands) {
+      while (!h.done()) {
+        const TickRecord& r = h.rec->ticks[h.next];
+        if (physics && next_step < step_count && r.poses_step > physics->steps()) break;
+        replay_tick(h, r, poses, physics);
+        progressed = true;
       }
     }
-    loop.tick();
-    ++out.ticks;
-    history[r.tick % kHistory] = loop.bodies().impulses();
-    // the command, bit for bit
-    if (cartesian) {
-      const device::ToolCommand& sent = loop.last_command();
-      if (!same_bits(sent, r.tool_sent)) {
-        if (out.mismatches++ == 0) out.first_mismatch = r.tick;
-        out.max_force_difference =
-            std::max({out.max_force_difference, (sent.f_D - r.tool_sent.f_D).cwiseAbs().maxCoeff(),
-                      std::abs(sent.gripper_force_n - r.tool_sent.gripper_force_n)});
+    if (next_step >= step_count) {
+      if (!progressed) break;
+      continue;
+    }
+    // the next step, once every hand has run the tick whose sums it applied
+    bool ready = true;
+    for (std::size_t i = 0; i < hands.size(); ++i) {
+      const std::uint64_t t = hands[i].rec->steps[next_step].impulses_tick;
+      if (t > hands[i].last_tick) {
+        ready = false;
+        if (hands[i].done()) step_count = next_step;  // that tick was never recorded
+      } else if (t + kHistory <= hands[i].last_tick) {
+        throw std::runtime_error("replay: a physics step used impulses older than the history");
+      }
+    }
+    if (next_step >= step_count) continue;
+    if (!ready) {
+      if (!progressed) {
+        throw std::runtime_error(
+            "replay: the recorded ticks and steps wait on each other (a corrupt recording)");
       }
       continue;
     }
-    const device::JointCommand& sent = joints->last_sent();
-    if (!same_bits(sent, r.sent)) {
-      if (out.mismatches++ == 0) out.first_mismatch = r.tick;
-      out.max_torque_difference =
-          std::max({out.max_torque_difference, (sent.tau - r.sent.tau).cwiseAbs().maxCoeff(),
-                    std::abs(sent.gripper_tau - r.sent.gripper_tau)});
+    // the sums as the engine adds them: the first hand's, then each other's
+    sums = hands[0].history[recs[0]->steps[next_step].impulses_tick % kHistory];
+    for (std::size_t i = 1; i < hands.size(); ++i) {
+      const BodyImpulses& s = hands[i].history[recs[i]->steps[next_step].impulses_tick % kHistory];
+      sums.count = std::max(sums.count, s.count);
+      for (int b = 0; b < s.count; ++b) {
+        sums.linear[static_cast<std::size_t>(b)] += s.linear[static_cast<std::size_t>(b)];
+        sums.angular[static_cast<std::size_t>(b)] += s.angular[static_cast<std::size_t>(b)];
+      }
     }
+    physics->step(&sums);
+    physics->write_poses(poses[physics->steps() % kPoseHistory]);
+    ++next_step;
+    ++out.steps;
+  }
+  for (std::size_t i = 0; i < hands.size(); ++i) {
+    const ReplayHandResult& h = hands[i].result;
+    out.ticks += h.ticks;
+    if (h.mismatches > 0 && out.mismatches == 0) {
+      out.first_mismatch = h.first_mismatch;
+      out.first_mismatch_hand = i;
+    }
+    out.mismatches += h.mismatches;
+    out.max_torque_difference = std::max(out.max_torque_difference, h.max_torque_difference);
+    out.max_force_difference = std::max(out.max_force_difference, h.max_force_difference);
+    out.hands.push_back(h);
   }
   return out;
+}
+
+}  // namespace
+
+ReplayResult replay(const SceneModel& scene, const Recording& rec, EngineDef def) {
+  def.more_hands.clear();  // one hand recorded: one hand replayed
+  return replay_hands(scene, {&rec}, std::move(def));
+}
+
+ReplayResult replay(const SceneModel& scene, const std::vector<Recording>& hands, EngineDef def) {
+  std::vector<const Recording*> recs;
+  for (const Recording& r : hands) recs.push_back(&r);
+  return replay_hands(scene, recs, std::move(def));
 }
 
 }  // namespace hapto::engine

@@ -8,6 +8,13 @@
 // records into their own lock-free single-producer rings; a writer drains them into an
 // append-only file, so a run stopped at any moment leaves a readable recording (a cut
 // last record is dropped and reported).
+//
+// Several hands (a scene's devices:) record one file per hand: FILE for the first, and
+// beside it FILE's name with .handI before its extension for hand I (rec.haptorec,
+// rec.hand1.haptorec, ...; recording_hand_path). Each file is one hand's stream in the
+// format above, its ticks and every physics step with the tick of that hand's impulse
+// sums the step applied; the header ties them together (hand, hands, run_id) and
+// read_recordings() reads and checks the whole set.
 #pragma once
 
 #include <atomic>
@@ -52,6 +59,11 @@ struct RecordingHeader {
   double haptic_rate_hz = 1000.0;
   double physics_step_s = 1e-3;
   bool physics = true;
+  // the hand this file records, of how many, and the run they were recorded in (files of
+  // one run share it); version 1 and 2 files read as hand 0 of 1, run 0
+  std::uint32_t hand = 0;
+  std::uint32_t hands = 1;
+  std::uint64_t run_id = 0;
 };
 
 struct Recording {
@@ -117,6 +129,9 @@ class Recorder {
   // drain, close and rename into place; false on a write error (what was written then
   // stays under the temporary name, which error() names)
   bool close() noexcept;
+  // close and remove the temporary file instead of renaming it into place: an earlier
+  // recording at path stays (a run whose other hands' files could not be created)
+  void discard() noexcept;
   const std::string& error() const noexcept { return error_; }
   std::uint64_t dropped() const noexcept { return ticks_.dropped() + steps_.dropped(); }
   const std::string& path() const noexcept { return path_; }
@@ -135,6 +150,19 @@ class Recorder {
 
 // read a recording; InputError naming the file, the field and what is wrong
 Recording read_recording(const std::string& path);
+
+// the file of hand `hand` of a recording named `path`: path itself for hand 0, else
+// .handI inserted before the extension (rec.haptorec -> rec.hand1.haptorec, rec ->
+// rec.hand1)
+std::string recording_hand_path(const std::string& path, std::size_t hand);
+
+// the first hand's recording at path and, when it records several hands, every other
+// hand's beside it (recording_hand_path), in hand order. InputError naming the file at
+// fault and its field: a missing one (recording), a file of another hand, another count
+// of hands or another run (hand, hands, run_id), another scene, rate or step (scene,
+// haptic_rate_hz, physics_step_s, physics), steps that differ (steps); path naming a
+// hand other than the first (hand)
+std::vector<Recording> read_recordings(const std::string& path);
 
 // path is a regular file that starts as a hapto recording does
 bool is_recording_file(const std::string& path);

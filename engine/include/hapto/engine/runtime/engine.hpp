@@ -82,9 +82,15 @@ class Engine {
   // called with every haptic state the other thread sees: each tick in virtual time, at
   // the physics rate in real time (for traces; it runs off the haptic thread)
   void set_trace_sink(std::function<void(const HapticState&)> sink) { trace_ = std::move(sink); }
-  // record the run (ticks, steps) into a file drained by the engine
+  // record the run (ticks, steps) into a file drained by the engine (one hand; with
+  // several, std::invalid_argument: give each hand's device name)
   void record(const std::string& path, const std::string& scene_file,
               const std::string& device_name);
+  // every hand's stream, hand i's into recording_hand_path(path, i) (recording.hpp), one
+  // device name per hand; std::runtime_error naming a file that cannot be created (then
+  // none is: an earlier recording at any of the paths stays)
+  void record(const std::string& path, const std::string& scene_file,
+              const std::vector<std::string>& device_names);
 
   // virtual time (a device on virtual time): run for `seconds` on this thread
   void run_for(double seconds);
@@ -115,7 +121,11 @@ class Engine {
   // closes the file at its next pass, whole and in place; recording_now() is false after
   void end_recording() noexcept { end_recording_.store(true); }
   bool recording_now() const noexcept { return recording_now_.load(); }
-  Recorder* recorder() noexcept { return recorder_.get(); }
+  Recorder* recorder() noexcept { return recorders_.empty() ? nullptr : recorders_[0].get(); }
+  // hand i's (null when not recording)
+  Recorder* recorder(std::size_t hand) noexcept {
+    return hand < recorders_.size() ? recorders_[hand].get() : nullptr;
+  }
   // the recording could not be written (disk full...): the run went on without it
   const std::string& recording_error() const noexcept { return recording_error_; }
 
@@ -158,7 +168,7 @@ class Engine {
   std::unique_ptr<SoftWorld> soft_;
   std::vector<std::unique_ptr<Hand>> hands_;  // the first is the scene's device
   std::unique_ptr<DurationHistogram> step_time_;
-  std::unique_ptr<Recorder> recorder_;
+  std::vector<std::unique_ptr<Recorder>> recorders_;  // one per hand, when recording
   std::string recording_error_;
   FrameSink sink_;
   std::function<void()> frame_thread_end_;
@@ -167,6 +177,7 @@ class Engine {
   // physics-thread state
   BodyImpulses impulses_;  // every hand's sums added
   BodyImpulses hand_impulses_;
+  std::vector<std::uint64_t> impulse_ticks_;  // each hand's tick of the sums the step applied
   BodyPoses poses_;
   HapticState haptic_state_;              // the first hand's newest
   std::vector<HapticState> hand_states_;  // each hand's newest

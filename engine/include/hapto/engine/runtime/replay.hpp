@@ -3,7 +3,9 @@
 // The device is replaced by one that returns the recorded joint samples; the physics
 // steps run in the recorded order against the recorded impulse sums, and each tick
 // gets the body poses of the recorded step. The commands the engine sends are compared
-// with the recorded ones bit for bit.
+// with the recorded ones bit for bit. Several hands replay in lockstep: each hand's ticks
+// wait for the steps whose poses they had, each step for the ticks whose impulses it
+// applied.
 #pragma once
 
 #include <cstddef>
@@ -58,13 +60,26 @@ class ReplayToolDevice final : public device::HapticDevice {
   bool open_ = true;
 };
 
-struct ReplayResult {
+// one hand's comparison
+struct ReplayHandResult {
   std::size_t ticks = 0;
-  std::size_t steps = 0;
   std::size_t mismatches = 0;        // ticks whose command differs in any bit
   std::size_t first_mismatch = 0;    // tick number of the first (0: none)
   double max_torque_difference = 0;  // a recording at the joints [N m]
   double max_force_difference = 0;   // a recording of a Cartesian device [N]
+};
+
+// every hand's (the totals: ticks and mismatches summed, differences the largest, the
+// first mismatch the first hand's that has one)
+struct ReplayResult {
+  std::size_t ticks = 0;
+  std::size_t steps = 0;
+  std::size_t mismatches = 0;
+  std::size_t first_mismatch = 0;
+  std::size_t first_mismatch_hand = 0;
+  double max_torque_difference = 0;
+  double max_force_difference = 0;
+  std::vector<ReplayHandResult> hands;
 };
 
 // the device model the recording's device name stands for (sim, sim:FILE; others: the
@@ -72,5 +87,13 @@ struct ReplayResult {
 device::DeviceModel replay_device_model(const RecordingHeader& header);
 
 ReplayResult replay(const SceneModel& scene, const Recording& recording, EngineDef def);
+
+// a recording of several hands (read_recordings: hand i's stream i), through an engine of
+// as many hands: every hand's ticks and the physics steps in the recorded order (each
+// tick given the body poses of its recorded step, each step every hand's impulse sums of
+// its recorded ticks, added as the engine adds them), every command compared bit for bit.
+// std::invalid_argument when the scene's hands (1 + def.more_hands) are not the
+// recording's; std::runtime_error when the recorded order cannot be followed (corrupt)
+ReplayResult replay(const SceneModel& scene, const std::vector<Recording>& hands, EngineDef def);
 
 }  // namespace hapto::engine
