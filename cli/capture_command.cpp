@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <memory>
 #include <optional>
 #include <vector>
 
@@ -11,6 +12,7 @@
 #include "cli/json.hpp"
 #include "cli/report_files.hpp"
 #include "hapto/core/yaml_reader.hpp"
+#include "hapto/device/kinematic_device.hpp"
 #include "hapto/engine/runtime/engine.hpp"
 #include "hapto/engine/scene/scene_device.hpp"
 #include "hapto/render/video.hpp"
@@ -70,7 +72,8 @@ int run_capture_command(const std::vector<std::string>& argv) {
     std::cout << args.usage(
         "hapto capture SCENE: runs the scene headless on the dual-rate engine as `hapto run`\n"
         "does (the simulated device with its scripted hand, Bullet physics, virtual time)\n"
-        "and writes numbered PNG frames (an MP4 too when ffmpeg is on the PATH).");
+        "and writes numbered PNG frames (an MP4 too when ffmpeg is on the PATH). A scene of\n"
+        "several devices (devices:) runs every one, each drawn as its own tool.");
     return 0;
   }
   if (args.positional().empty()) throw UsageError("capture: which scene? (hapto capture SCENE)");
@@ -81,17 +84,28 @@ int run_capture_command(const std::vector<std::string>& argv) {
   // the scene on the engine in virtual time, physics on, as `hapto run` runs it
   const engine::SceneModel scene = engine::load_scene(args.positional()[0]);
   const double fps = args.number("--fps", scene.def.run.frame_rate_hz, 1.0, 1000.0);
-  std::optional<device::DeviceModel> device_model =
-      engine::simulated_device_model(scene.def.device);
-  if (!device_model) {
-    const engine::SourceLocation& at = scene.def.device_at;
-    throw InputError(at.file, at.line, at.column, at.field,
-                     "a headless run needs the simulated device, not '" + scene.def.device + "'");
-  }
   engine::EngineDef def = engine::engine_def_for(scene);
   def.frame_rate_hz = fps;
-  const auto device = engine::open_scene_sim_device(scene, std::move(*device_model));
-  engine::Engine engine(scene, *device, def);
+  // every device of the scene (devices:), each held by its own scripted hand
+  std::vector<std::unique_ptr<device::KinematicDevice>> devices;
+  std::vector<device::HapticDevice*> device_ptrs;
+  std::vector<std::string> device_names;
+  for (std::size_t i = 0; i <= scene.def.more_hands.size(); ++i) {
+    const std::string& name = i == 0 ? scene.def.device : scene.def.more_hands[i - 1].device;
+    const engine::SourceLocation& at =
+        i == 0 ? scene.def.device_at : scene.def.more_hands[i - 1].device_at;
+    std::optional<device::DeviceModel> device_model = engine::simulated_device_model(name);
+    if (!device_model) {
+      throw InputError(at.file, at.line, at.column, at.field,
+                       "a headless run needs the simulated device, not '" + name + "'");
+    }
+    devices.push_back(std::make_unique<device::KinematicDevice>(
+        engine::open_scene_sim_device(scene, std::move(*device_model), true, i),
+        engine::kinematic_def_of(i == 0 ? def.haptic : def.more_hands[i - 1])));
+    device_ptrs.push_back(devices.back().get());
+    device_names.push_back(name);
+  }
+  engine::Engine engine(scene, device_ptrs, def);
 
   // the frame sink: render, read back (PBOs), encode PNGs on a writer thread
   view::SceneFramesDef fd;
@@ -141,14 +155,26 @@ int run_capture_command(const std::vector<std::string>& argv) {
     j.value("dynamic_bodies",
             static_cast<long long>(engine.physics() ? engine.physics()->bodies().size() : 0));
     j.value("max_body_travel_m", body_travel_m);
+    // every device, each drawn as a tool in the frames (the first's keys are above)
+    j.begin_array("devices");
+    for (std::size_t i = 0; i < engine.hand_count(); ++i) {
+      const engine::HapticLoop& hand = engine.haptic(i);
+      j.begin_object();
+      j.value("name", device_names[i]);
+      j.value("ticks", static_cast<long long>(hand.counters().ticks));
+      j.value("max_force_n", hand.max_force_n());
+      j.value("device_faults", static_cast<long long>(hand.counters().device_faults));
+      j.end_object();
+    }
+    j.end_array();
     j.end_object();
     std::cout << j.str() << "\n";
   } else {
     std::printf(
-        "%d frames %dx%d to %s, %.1f fps render + readback on %s; %llu physics steps, "
-        "bodies moved up to %.3f m\n",
+        "%d frames %dx%d to %s, %.1f fps render + readback on %s; %zu device%s, %llu physics "
+        "steps, bodies moved up to %.3f m\n",
         sink.frames_written(), width, height, out.c_str(), measured_fps,
-        sink.renderer_name().c_str(),
+        sink.renderer_name().c_str(), engine.hand_count(), engine.hand_count() > 1 ? "s" : "",
         static_cast<unsigned long long>(engine.counters().physics_steps), body_travel_m);
   }
   return 0;

@@ -23,6 +23,7 @@
 #include "hapto/device/device_spec.hpp"
 #include "hapto/device/kinematic_device.hpp"
 #include "hapto/device/sim/ideal_device.hpp"
+#include "hapto/engine/haptics/recording.hpp"
 #include "hapto/engine/runtime/engine.hpp"
 #include "hapto/engine/runtime/run_health.hpp"
 #include "hapto/engine/scene/scene_device.hpp"
@@ -95,6 +96,20 @@ void check_record_path(const std::string& rec, const std::string& out,
                      "' exists and is not a hapto recording (a recording replaces only an "
                      "earlier recording)");
   }
+}
+
+// the recording of a run of `hands` devices: FILE and each other hand's file beside it
+// (a device or FIFO takes one hand's stream only: the others need files beside it)
+void check_record_paths(const std::string& rec, std::size_t hands, const std::string& out,
+                        const std::vector<std::string>& inputs) {
+  std::error_code ec;
+  if (hands > 1 && std::filesystem::exists(rec, ec) && !std::filesystem::is_regular_file(rec, ec) &&
+      !std::filesystem::is_directory(rec, ec)) {
+    throw UsageError("--record: '" + rec + "' is not a regular file: a run of " +
+                     std::to_string(hands) + " devices writes one file per hand beside it");
+  }
+  for (std::size_t i = 0; i < hands; ++i)
+    check_record_path(engine::recording_hand_path(rec, i), out, inputs);
 }
 
 void progress(double done, double total) {
@@ -200,7 +215,9 @@ int run_run_command(const std::vector<std::string>& argv) {
   // the outputs: none replaces an input or another output (the default folder is reused)
   const std::string out = args.text("--out", "hapto-out/run");
   const std::vector<std::string> inputs = run_inputs(scene, have_scene, device_spec);
-  if (args.has("--record")) check_record_path(args.text("--record"), out, inputs);
+  // with several devices, one file per hand: FILE and its siblings (docs/engine.md)
+  const std::size_t hands = 1 + scene.def.more_hands.size();
+  if (args.has("--record")) check_record_paths(args.text("--record"), hands, out, inputs);
   engine::EngineDef def = engine::engine_def_for(scene);
   if (args.has("--no-frames")) def.frame_rate_hz = 0.0;
   // the devices: the first as --device or the scene says, the others as their devices[i]
@@ -218,8 +235,6 @@ int run_run_command(const std::vector<std::string>& argv) {
     devices.push_back(open_run_device(scene, spec, realtime, def.more_hands[i], i + 1));
     device_names.push_back(h.device);
   }
-  if (devices.size() > 1 && args.has("--record"))
-    throw UsageError("--record: a run of several devices is not recorded yet (one device only)");
   prepare_out_dir(args, "hapto-out/run", kRunOutputs, inputs);
 
   // the engine, its frames and its trace
@@ -228,7 +243,7 @@ int run_run_command(const std::vector<std::string>& argv) {
   engine::Engine engine(scene, device_ptrs, def);
   if (args.has("--record")) {
     try {
-      engine.record(args.text("--record"), scene_file, device_name);
+      engine.record(args.text("--record"), scene_file, device_names);
     } catch (const std::runtime_error& e) {
       throw UsageError(std::string("--record: ") + e.what());
     }
@@ -345,7 +360,12 @@ int run_run_command(const std::vector<std::string>& argv) {
   j.end_array();
   j.value("renderer", frames.renderer_name());
   if (frames.error()) j.value("frames_error", *frames.error());
-  if (engine.recorder()) j.value("recording", engine.recorder()->path());
+  if (engine.recorder()) {
+    j.value("recording", engine.recorder()->path());
+    j.begin_array("recordings");  // every hand's file, the first's first
+    for (std::size_t i = 0; engine.recorder(i); ++i) j.value(nullptr, engine.recorder(i)->path());
+    j.end_array();
+  }
   if (!engine.recording_error().empty()) j.value("recording_error", engine.recording_error());
   if (!files_error.empty()) j.value("files_error", files_error);
   j.value("stopped_by_signal", g_stop_signal != 0);

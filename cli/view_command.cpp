@@ -24,6 +24,7 @@
 #include "cli/report_files.hpp"
 #include "cli/run_command.hpp"
 #include "hapto/core/clock.hpp"
+#include "hapto/core/errors.hpp"
 #include "hapto/device/device_spec.hpp"
 #include "hapto/device/kinematic_device.hpp"
 #include "hapto/device/model/model_io.hpp"
@@ -76,20 +77,31 @@ std::unique_ptr<device::PointerDevice> open_pointer(const engine::SceneModel& sc
   return dev;
 }
 
+// the device of the scene's hand `hand` (0: --device or the scene's first): a simulated
+// one held by that hand's script on the wall clock, the pointer (the first hand only: one
+// mouse moves one tool), or a real one
 std::unique_ptr<device::HapticDevice> open_view_device(const engine::SceneModel& scene,
                                                        const device::DeviceSpec& spec,
-                                                       const engine::HapticLoopDef& loop) {
+                                                       const engine::HapticLoopDef& loop,
+                                                       std::size_t hand = 0) {
   switch (spec.kind) {
     case device::DeviceKind::sim:
       return std::make_unique<device::KinematicDevice>(
-          engine::open_scene_sim_device(scene, device::device_model_of(spec), false),
+          engine::open_scene_sim_device(scene, device::device_model_of(spec), false, hand),
           engine::kinematic_def_of(loop));
     case device::DeviceKind::ideal: {
       device::IdealDeviceDef def;
       def.virtual_time = false;
-      return engine::open_scene_ideal_device(scene, def);
+      return engine::open_scene_ideal_device(scene, def, hand);
     }
     case device::DeviceKind::pointer:
+      if (hand > 0) {
+        const engine::SourceLocation& at = scene.def.more_hands.at(hand - 1).device_at;
+        throw InputError(at.file, at.line, at.column, at.field,
+                         "'pointer' for device " + std::to_string(hand) +
+                             ": one mouse moves one tool, only the first device may be the "
+                             "pointer (hapto view --device pointer)");
+      }
       return open_pointer(scene, loop.rate_hz);
     case device::DeviceKind::serial:
       break;
@@ -109,6 +121,11 @@ struct ViewTotals {
   double max_force_n = 0.0;
   std::vector<std::string> recordings;
   std::string recording_error;
+  struct Hand {
+    std::uint64_t ticks = 0;
+    double max_force_n = 0.0;
+  };
+  std::vector<Hand> hands;  // each device's, over the engines
 
   // every state the physics thread sees (its trace sink)
   void felt(const engine::HapticState& s) {
@@ -126,7 +143,11 @@ struct ViewTotals {
     physics_steps += e.counters().physics_steps;
     compute->add(e.haptic().compute_time());
     ++engines;
-    if (e.recorder()) recordings.push_back(e.recorder()->path());
+    for (std::size_t i = 0; i < hands.size() && i < e.hand_count(); ++i) {
+      hands[i].ticks += e.haptic(i).counters().ticks;
+      hands[i].max_force_n = std::max(hands[i].max_force_n, e.haptic(i).max_force_n());
+    }
+    for (std::size_t i = 0; e.recorder(i); ++i) recordings.push_back(e.recorder(i)->path());
     if (!e.recording_error().empty()) recording_error = e.recording_error();
   }
   double contact_fraction() const {
@@ -155,7 +176,9 @@ int run_view_command(const std::vector<std::string>& argv) {
         "drags the tool and the wheel (right button held) moves it in depth. Keys: R camera,\n"
         "P proxy, F force arrow, C contacts, W wireframe, H HUD, Space pause physics,\n"
         "S screenshot, T start/end a recorded take (DIR/take_NNN.haptorec, from the scene's\n"
-        "start), Q or Esc quit. Needs a display (DISPLAY or WAYLAND_DISPLAY).");
+        "start), Q or Esc quit. A scene of several devices (devices:) runs every one (the\n"
+        "others held by their scripted hands; only the first may be the pointer). Needs a\n"
+        "display (DISPLAY or WAYLAND_DISPLAY).");
     return 0;
   }
   // no display: say why before anything is loaded
@@ -178,12 +201,15 @@ int run_view_command(const std::vector<std::string>& argv) {
                       scene_inputs(scene, have_scene))
           .string();
   if (args.has("--record")) {
-    const std::string rec = args.text("--record");
-    std::error_code ec;
-    if (std::filesystem::is_regular_file(rec, ec) && !engine::is_recording_file(rec)) {
-      throw UsageError("--record: '" + rec +
-                       "' exists and is not a hapto recording (a recording replaces only an "
-                       "earlier recording)");
+    // every hand's file (FILE and, with several devices, its siblings)
+    for (std::size_t i = 0; i <= scene.def.more_hands.size(); ++i) {
+      const std::string rec = engine::recording_hand_path(args.text("--record"), i);
+      std::error_code ec;
+      if (std::filesystem::is_regular_file(rec, ec) && !engine::is_recording_file(rec)) {
+        throw UsageError("--record: '" + rec +
+                         "' exists and is not a hapto recording (a recording replaces only an "
+                         "earlier recording)");
+      }
     }
   }
 
@@ -205,12 +231,26 @@ int run_view_command(const std::vector<std::string>& argv) {
   // engine from the scene's start, recorded (docs/view.md)
   engine::EngineDef def = engine::engine_def_for(scene);
   def.frame_rate_hz = 60.0;
-  auto device = open_view_device(scene, spec, def.haptic);
-  auto* pointer = dynamic_cast<device::PointerDevice*>(device.get());
+  // every device of the scene (devices:): the first as --device or the scene says, the
+  // others as their devices[i]
+  std::vector<std::unique_ptr<device::HapticDevice>> devices;
+  std::vector<device::HapticDevice*> device_ptrs;
+  std::vector<std::string> device_names{device_name};
+  devices.push_back(open_view_device(scene, spec, def.haptic));
+  for (std::size_t i = 0; i < scene.def.more_hands.size(); ++i) {
+    const engine::SceneHandDef& h = scene.def.more_hands[i];
+    const device::DeviceSpec more = device::parse_device_spec(
+        h.device, h.device_at.file, h.device_at.line, h.device_at.column, h.device_at.field);
+    devices.push_back(open_view_device(scene, more, def.more_hands[i], i + 1));
+    device_names.push_back(h.device);
+  }
+  for (const auto& d : devices) device_ptrs.push_back(d.get());
+  auto* pointer = dynamic_cast<device::PointerDevice*>(devices.front().get());
   ViewTotals totals;
+  totals.hands.resize(devices.size());
   const auto start_engine = [&](const std::string& record_path) {
-    auto e = std::make_unique<engine::Engine>(scene, *device, def);
-    if (!record_path.empty()) e->record(record_path, scene_file, device_name);
+    auto e = std::make_unique<engine::Engine>(scene, device_ptrs, def);
+    if (!record_path.empty()) e->record(record_path, scene_file, device_names);
     e->set_frame_sink([&window](const engine::FrameInput& in) { window->frame(in); });
     e->set_trace_sink([&totals](const engine::HapticState& s) { totals.felt(s); });
     e->start();
@@ -286,6 +326,16 @@ int run_view_command(const std::vector<std::string>& argv) {
   for (const std::string& r : totals.recordings) j.value(nullptr, r);
   j.end_array();
   if (!totals.recording_error.empty()) j.value("recording_error", totals.recording_error);
+  // every device (the keys above are the first's)
+  j.begin_array("devices");
+  for (std::size_t i = 0; i < totals.hands.size(); ++i) {
+    j.begin_object();
+    j.value("name", device_names[i]);
+    j.value("ticks", static_cast<long long>(totals.hands[i].ticks));
+    j.value("max_force_n", totals.hands[i].max_force_n);
+    j.end_object();
+  }
+  j.end_array();
   j.value("out_dir", out);
   j.end_object();
   const std::string summary_error = write_summary_json(out, j.str());

@@ -43,6 +43,11 @@ using hapto_test::json_number;
 using hapto_test::Result;
 using hapto_test::run;
 
+// hand i's file of a recording named path
+std::string recording_path_of(const std::string& path, std::size_t hand) {
+  return hapto::engine::recording_hand_path(path, hand);
+}
+
 std::string read_file(const fs::path& p) {
   std::ifstream f(p);
   std::stringstream s;
@@ -318,8 +323,7 @@ TEST(MainJob, EveryShippedSceneRunsItsScriptWithoutAFaultOrAWarning) {
 namespace {
 
 // scenes/bimanual.yaml: two devices, each summarised under devices (name, ticks, max force,
-// missed deadlines, watchdog events); the top-level keys are the first device's; a run of
-// several devices is not recorded (refused before anything is written)
+// missed deadlines, watchdog events); the top-level keys are the first device's
 TEST(MainJob, TwoDevicesAreEachSummarisedUnderDevices) {
   const fs::path out = fs::temp_directory_path() / "hapto_run_bimanual";
   const std::string scene = std::string(HAPTO_SOURCE_DIR) + "/scenes/bimanual.yaml";
@@ -335,10 +339,77 @@ TEST(MainJob, TwoDevicesAreEachSummarisedUnderDevices) {
     EXPECT_EQ(d.at("watchdog_events"), 0);
   }
   EXPECT_EQ(j.at("devices")[0].at("max_force_n"), j.at("max_force_n"));  // the first's
-  const Result rec = run("run " + scene + " --no-frames --force --out " + out.string() +
-                         " --record " + (out / "two.haptorec").string());
-  EXPECT_EQ(rec.status, 2) << rec.out;
-  EXPECT_NE(rec.out.find("--record"), std::string::npos) << rec.out;
+  fs::remove_all(out);
+}
+
+// `hapto run --record FILE` with two devices writes one file per hand (FILE and
+// FILE's name with .hand1 before the extension); `hapto replay FILE` replays both hands
+// bit for bit, from virtual time and from a real-time run (three threads); a replay on a
+// scene of another number of devices, a missing or foreign second file, or the second
+// file given first is a located error (exit 3); a second file's path that holds something
+// else is refused before the run (exit 2) and the earlier recording stays as it was
+TEST(MainJob, TwoDevicesRecordOneFilePerHandAndReplayBitForBit) {
+  const fs::path out = fs::temp_directory_path() / "hapto_run_bimanual_record";
+  fs::remove_all(out);
+  fs::create_directories(out);
+  const std::string scene = std::string(HAPTO_SOURCE_DIR) + "/scenes/bimanual.yaml";
+  const std::string rec = (out / "two.haptorec").string();
+  const std::string rec1 = (out / "two.hand1.haptorec").string();
+  const Result r = run("run " + scene + " --duration 2 --no-frames --json --force --out " +
+                       (out / "v").string() + " --record " + rec);
+  ASSERT_EQ(r.status, 0) << r.out;
+  const nlohmann::json j = nlohmann::json::parse(r.out.substr(0, r.out.find('\n')));
+  ASSERT_EQ(j.at("recordings").size(), 2u) << r.out;
+  EXPECT_EQ(j.at("recordings")[0], rec);
+  EXPECT_EQ(j.at("recordings")[1], rec1);
+  const Result p = run("replay " + rec + " --json");
+  ASSERT_EQ(p.status, 0) << p.out;
+  const nlohmann::json rj = nlohmann::json::parse(p.out.substr(0, p.out.find('\n')));
+  EXPECT_EQ(rj.at("ticks"), 4000);
+  EXPECT_EQ(rj.at("mismatches"), 0);
+  EXPECT_EQ(rj.at("max_torque_difference_nm"), 0.0);
+  ASSERT_EQ(rj.at("hands").size(), 2u);
+  for (const auto& h : rj.at("hands")) {
+    EXPECT_EQ(h.at("ticks"), 2000);
+    EXPECT_EQ(h.at("mismatches"), 0);
+  }
+  EXPECT_EQ(rj.at("hands")[1].at("recording"), rec1);
+
+  // a real-time run: both haptic threads and the physics thread on the wall clock
+  const std::string rt = (out / "rt.haptorec").string();
+  const Result q = run("run " + scene + " --realtime --duration 1.5 --no-frames --force --out " +
+                       (out / "r").string() + " --record " + rt);
+  ASSERT_EQ(q.status, 0) << q.out;
+  const Result qp = run("replay " + rt + " --json");
+  EXPECT_EQ(qp.status, 0) << qp.out;
+  EXPECT_NE(qp.out.find("\"bit_for_bit\": true"), std::string::npos) << qp.out;
+
+  // errors, each naming the file and the field
+  const Result one = run("replay " + rec + " --scene " + std::string(HAPTO_SOURCE_DIR) +
+                         "/scenes/peg_in_hole.yaml");
+  EXPECT_EQ(one.status, 3) << one.out;
+  EXPECT_NE(one.out.find(rec + ": hands: 2 hands recorded"), std::string::npos) << one.out;
+  const Result second = run("replay " + rec1);
+  EXPECT_EQ(second.status, 3) << second.out;
+  EXPECT_NE(second.out.find(rec1 + ": hand: "), std::string::npos) << second.out;
+  fs::copy_file(recording_path_of(rt, 1), rec1, fs::copy_options::overwrite_existing);
+  const Result foreign = run("replay " + rec);
+  EXPECT_EQ(foreign.status, 3) << foreign.out;
+  EXPECT_NE(foreign.out.find(rec1 + ": run_id: "), std::string::npos) << foreign.out;
+  fs::remove(rec1);
+  const Result missing = run("replay " + rec);
+  EXPECT_EQ(missing.status, 3) << missing.out;
+  EXPECT_NE(missing.out.find(rec1 + ": recording: missing"), std::string::npos) << missing.out;
+
+  // the second file's path holds something else: refused, nothing written over
+  const std::string before = read_file(rec);
+  std::ofstream(rec1) << "notes, not a recording\n";
+  const Result refused = run("run " + scene + " --duration 0.2 --no-frames --force --out " +
+                             (out / "w").string() + " --record " + rec);
+  EXPECT_EQ(refused.status, 2) << refused.out;
+  EXPECT_NE(refused.out.find(rec1), std::string::npos) << refused.out;
+  EXPECT_EQ(read_file(rec), before);
+  EXPECT_EQ(read_file(rec1), "notes, not a recording\n");
   fs::remove_all(out);
 }
 

@@ -380,4 +380,61 @@ TEST(View, ATakeIsRecordedFromTheScenesStartAndReplaysBitForBit) {
   EXPECT_EQ(status, 0) << replayed;
 }
 
+// scenes/bimanual.yaml (two devices) in the view, recorded from the start with --record:
+// both simulated deltas run on the wall clock, each held by its scripted hand, until the
+// second hand's file under way holds the squeeze (1.6 s of its ticks: readiness, not a
+// wall-clock margin); the window closed.
+// Expected properties: the summary lists both devices, each of which pressed the box;
+// both hands' files are listed and in place, and `hapto replay` of the first replays both
+// bit for bit (exit 0)
+TEST(View, BothDevicesOfABimanualSceneRunAndReplay) {
+  Xvfb x;
+  ASSERT_TRUE(x.ok()) << "Xvfb did not start";
+  ViewProcess v;
+  v.display = x.name();
+  v.env = "DISPLAY=" + x.name() + " ";
+  v.dir = fs::path(HAPTO_BINARY_DIR) / "test-out" / "view_bimanual";
+  fs::remove_all(v.dir);
+  fs::create_directories(v.dir);
+  setenv("DISPLAY", x.name().c_str(), 1);
+  v.log = (v.dir / "hapto.log").string();
+  const fs::path rec = v.dir / "bi.haptorec";
+  const fs::path rec1 = v.dir / "bi.hand1.haptorec";
+  v.pid = spawn({kHapto, "view", std::string(HAPTO_SOURCE_DIR) + "/scenes/bimanual.yaml", "--size",
+                 "320x240", "--out", (v.dir / "out").string(), "--record", rec.string(), "--json"},
+                v.log);
+  v.wid = std::strtoul(
+      shell(v.env + "timeout 120 xdotool search --sync --name 'hapto view' 2>&1").c_str(), nullptr,
+      10);
+  ASSERT_NE(v.wid, 0u) << "no window";
+  const bool squeezed = wait_for(
+      [&] {
+        const fs::path tmp = file_starting(v.dir, "bi.hand1.haptorec.");
+        try {
+          return !tmp.empty() && hapto::engine::read_recording(tmp.string()).ticks.size() >= 1600;
+        } catch (const std::exception&) {
+          return false;  // its header not written yet
+        }
+      },
+      120.0);
+  EXPECT_TRUE(squeezed) << "the second hand's recording did not reach the squeeze";
+  std::string text;
+  ASSERT_EQ(close_view(v, &text), 0) << text;
+  const nlohmann::json summary =
+      nlohmann::json::parse(std::ifstream(v.dir / "out" / "summary.json"));
+  ASSERT_EQ(summary["devices"].size(), 2u) << summary.dump();
+  for (const auto& d : summary["devices"]) {
+    EXPECT_EQ(d["name"], "sim");
+    EXPECT_GE(d["ticks"].get<double>(), 1600.0) << summary.dump();
+    EXPECT_GT(d["max_force_n"].get<double>(), 0.3) << "a hand did not press the box";
+  }
+  ASSERT_EQ(summary["recordings"].size(), 2u) << summary.dump();
+  EXPECT_EQ(fs::path(summary["recordings"][0].get<std::string>()), rec);
+  EXPECT_EQ(fs::path(summary["recordings"][1].get<std::string>()), rec1);
+  int status = -1;
+  const std::string replayed = shell(kHapto + " replay " + rec.string() + " --json 2>&1", &status);
+  EXPECT_EQ(status, 0) << replayed;
+  EXPECT_NE(replayed.find("\"bit_for_bit\": true"), std::string::npos) << replayed;
+}
+
 }  // namespace
