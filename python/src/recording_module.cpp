@@ -157,7 +157,9 @@ py::dict read(py::handle path_arg) {
   return py::dict("scene"_a = r.header.scene, "device"_a = r.header.device,
                   "haptic_rate_hz"_a = r.header.haptic_rate_hz,
                   "physics_step_s"_a = r.header.physics_step_s, "physics"_a = r.header.physics,
-                  "truncated"_a = r.truncated, "ticks"_a = ticks, "steps"_a = steps);
+                  "hand"_a = r.header.hand, "hands"_a = r.header.hands,
+                  "run_id"_a = r.header.run_id, "truncated"_a = r.truncated, "ticks"_a = ticks,
+                  "steps"_a = steps);
 }
 
 }  // namespace
@@ -165,8 +167,8 @@ py::dict read(py::handle path_arg) {
 void init_recording(py::module_& m) {
   m.def("read_recording", &read, py::arg("path"),
         "a recording (hapto run --record): a dict of its header (scene, device, "
-        "haptic_rate_hz, physics_step_s, physics), truncated, and the structured arrays "
-        "ticks and steps");
+        "haptic_rate_hz, physics_step_s, physics, hand, hands, run_id), truncated, and the "
+        "structured arrays ticks and steps");
 }
 
 }  // namespace hapto::python

@@ -88,3 +88,20 @@ def test_a_bad_file_is_raised_as_hapto_replay_says_it(tmp_path):
         hapto.read_recording(tmp_path / "missing.rec")
     with pytest.raises(TypeError, match="path"):
         hapto.read_recording(3)
+
+
+def test_two_devices_one_file_per_hand(tmp_path):
+    # scenes/bimanual.yaml: hapto run --record FILE writes FILE and FILE's name with .hand1
+    # before the extension; each reads on its own, hand 0 and 1 of 2, of one run, each with
+    # its own commands and every physics step
+    scene = str(SOURCE_DIR / "scenes" / "bimanual.yaml")
+    rec = tmp_path / "two.rec"
+    summary = cli_json("run", scene, "--duration", 1.5, "--no-frames", "--out", tmp_path / "run",
+                       "--record", rec)
+    assert summary["recordings"] == [str(rec), str(tmp_path / "two.hand1.rec")]
+    a, b = (hapto.read_recording(p) for p in summary["recordings"])
+    assert (a["hand"], a["hands"], b["hand"], b["hands"]) == (0, 2, 1, 2)
+    assert a["run_id"] == b["run_id"]
+    assert len(a["ticks"]) == len(b["ticks"]) == summary["ticks"]
+    assert np.array_equal(a["steps"]["step"], b["steps"]["step"])
+    assert not np.array_equal(a["ticks"]["sent"]["tau"], b["ticks"]["sent"]["tau"])
