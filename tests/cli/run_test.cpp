@@ -413,4 +413,34 @@ TEST(MainJob, TwoDevicesRecordOneFilePerHandAndReplayBitForBit) {
   fs::remove_all(out);
 }
 
+// a real-time run of two devices stopped by SIGINT once both hands' files are under way:
+// exit 0, both files in place, each hand's force faded out (its last tick in the stop
+// ramp, zero torque), and the pair replays bit for bit
+TEST(MainJob, ASignalEndsBothHandsRecordingsCleanly) {
+  const fs::path dir = fs::temp_directory_path() / "hapto_run_bimanual_signal";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string rec = (dir / "two.haptorec").string();
+  const pid_t pid =
+      spawn({"run", std::string(HAPTO_SOURCE_DIR) + "/scenes/bimanual.yaml", "--realtime",
+             "--duration", "60", "--no-frames", "--out", (dir / "out").string(), "--record", rec});
+  ASSERT_GT(pid, 0);
+  ASSERT_GE(wait_for_recorded_ticks(dir, "two.haptorec.", 300), 300u);
+  ASSERT_GE(wait_for_recorded_ticks(dir, "two.hand1.haptorec.", 300), 300u);
+  kill(pid, SIGINT);
+  EXPECT_EQ(wait_for(pid, 60.0), 0);
+  const std::vector<hapto::engine::Recording> hands = hapto::engine::read_recordings(rec);
+  ASSERT_EQ(hands.size(), 2u);
+  for (const hapto::engine::Recording& h : hands) {
+    ASSERT_GT(h.ticks.size(), 300u);
+    EXPECT_FALSE(h.truncated);
+    EXPECT_EQ(h.ticks.back().sent.tau.norm(), 0.0) << "hand " << h.header.hand;
+    EXPECT_TRUE(h.ticks.back().flags & hapto::engine::kRecordRampDown) << "hand " << h.header.hand;
+  }
+  const Result r = run("replay " + rec + " --json");
+  EXPECT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("\"bit_for_bit\": true"), std::string::npos) << r.out;
+  fs::remove_all(dir);
+}
+
 }  // namespace
