@@ -62,6 +62,7 @@ int run_replay_command(const std::vector<std::string>& argv) {
   j.value("first_mismatch_tick", static_cast<long long>(r.first_mismatch));
   j.value("max_torque_difference_nm", r.max_torque_difference);
   j.value("max_force_difference_n", r.max_force_difference);
+  j.value("uncompared_ticks", static_cast<long long>(r.uncompared));
   j.value("truncated", truncated);
   // each hand's stream (one for a run of one device)
   j.begin_array("hands");
@@ -72,6 +73,7 @@ int run_replay_command(const std::vector<std::string>& argv) {
     j.value("device", hands[i].header.device);
     j.value("ticks", static_cast<long long>(h.ticks));
     j.value("recorded_ticks", static_cast<long long>(hands[i].ticks.size()));
+    j.value("uncompared_ticks", static_cast<long long>(h.uncompared));
     j.value("mismatches", static_cast<long long>(h.mismatches));
     j.value("first_mismatch_tick", static_cast<long long>(h.first_mismatch));
     j.value("max_torque_difference_nm", h.max_torque_difference);
@@ -96,7 +98,12 @@ int run_replay_command(const std::vector<std::string>& argv) {
                             (hands.size() > 1 ? " of hand " + std::to_string(r.first_mismatch_hand)
                                               : std::string()) +
                             ")")
-              << (truncated ? " (the recording was cut short)" : "") << "\n";
+              << (truncated ? " (the recording was cut short)" : "")
+              << (r.uncompared > 0 ? "; " + std::to_string(r.uncompared) +
+                                         " ticks past the last step every file holds were "
+                                         "not compared"
+                                   : std::string())
+              << "\n";
   }
   return identical ? 0 : 1;
 }

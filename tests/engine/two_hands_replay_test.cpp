@@ -115,6 +115,21 @@ TEST(TwoHandsReplay, BothHandsReplayBitForBitFromVirtualTime) {
   EXPECT_GT(c.hands[0].mismatches, 0u) << "the first hand did not feel the second's change";
   EXPECT_GT(c.hands[0].first_mismatch, changed[1].ticks[1500].tick);
   RecordProperty("first_hand_first_mismatch_tick", std::to_string(c.hands[0].first_mismatch));
+
+  // the second hand's stream cut at 1800 ticks (as a kill cuts a file): the steps after
+  // its last tick cannot be replayed, so the first hand's ticks that needed them are not
+  // compared (rather than compared against stale poses); all that is compared matches
+  std::vector<Recording> cut = hands;
+  cut[1].ticks.resize(1800);
+  cut[1].truncated = true;
+  const ReplayResult k = replay(scene, cut, engine_def_for(scene));
+  ASSERT_EQ(k.hands.size(), 2u);
+  EXPECT_EQ(k.mismatches, 0u) << "first at tick " << k.first_mismatch;
+  EXPECT_EQ(k.hands[1].ticks, 1800u);
+  EXPECT_EQ(k.hands[1].uncompared, 0u);
+  EXPECT_GE(k.hands[0].ticks, 1800u);
+  EXPECT_LE(k.hands[0].ticks, 1802u);
+  EXPECT_EQ(k.hands[0].ticks + k.hands[0].uncompared, 2500u);
 }
 
 TEST(TwoHandsReplay, BothHandsReplayBitForBitFromARealTimeRun) {

@@ -185,12 +185,18 @@ ReplayResult replay_hands(const SceneModel& scene, const std::vector<const Recor
   };
   while (!all_done()) {
     bool progressed = false;
-    // every hand's ticks up to one that needs a step not taken yet (as long as there are
-    // steps to take: past the last, the ticks run on the poses there are)
+    // every hand's ticks up to one that needs a step not taken yet; one that needs a step
+    // past the last there is ends that hand's comparison (the rest are not compared)
     for (ReplayHand& h : hands) {
       while (!h.done()) {
         const TickRecord& r = h.rec->ticks[h.next];
-        if (physics && next_step < step_count && r.poses_step > physics->steps()) break;
+        if (physics && r.poses_step > physics->steps()) {
+          if (next_step < step_count) break;
+          h.result.uncompared = h.rec->ticks.size() - h.next;
+          h.next = h.rec->ticks.size();
+          progressed = true;
+          break;
+        }
         replay_tick(h, r, poses, physics);
         progressed = true;
       }
@@ -243,6 +249,7 @@ ReplayResult replay_hands(const SceneModel& scene, const std::vector<const Recor
     out.mismatches += h.mismatches;
     out.max_torque_difference = std::max(out.max_torque_difference, h.max_torque_difference);
     out.max_force_difference = std::max(out.max_force_difference, h.max_force_difference);
+    out.uncompared += h.uncompared;
     out.hands.push_back(h);
   }
   return out;

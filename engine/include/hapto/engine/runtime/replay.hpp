@@ -67,6 +67,9 @@ struct ReplayHandResult {
   std::size_t first_mismatch = 0;    // tick number of the first (0: none)
   double max_torque_difference = 0;  // a recording at the joints [N m]
   double max_force_difference = 0;   // a recording of a Cartesian device [N]
+  // recorded ticks not compared: past a step no file (or not every hand's file) holds,
+  // as when another hand's file was cut short
+  std::size_t uncompared = 0;
 };
 
 // every hand's (the totals: ticks and mismatches summed, differences the largest, the
@@ -79,6 +82,7 @@ struct ReplayResult {
   std::size_t first_mismatch_hand = 0;
   double max_torque_difference = 0;
   double max_force_difference = 0;
+  std::size_t uncompared = 0;
   std::vector<ReplayHandResult> hands;
 };
 
