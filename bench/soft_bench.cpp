@@ -4,7 +4,8 @@
 // gravity, pressed on its top by a force that swings at 5 Hz (a palpating hand), stepped at
 // the 1 ms physics step: every timed step is a new solve, never a settled one. Its material
 // is tissue (E = 10 kPa, liver-like) or stiff (1 MPa), nu = 0.45, 1000 kg/m^3.
-// Counters: elements, nodes, the PCG's iterations per step, and the step's parts.
+// Counters: elements, nodes, the PCG's iterations per step, the step's parts, and the
+// incomplete Cholesky factorizations made over the run (refreshes).
 // Goal (issue 15): one step of a 10,000-element body at or below 5 ms on one core.
 #include <benchmark/benchmark.h>
 
@@ -16,6 +17,7 @@
 
 namespace {
 
+using hapto::engine::PcgPreconditioner;
 using hapto::engine::SoftBody;
 using hapto::engine::SoftBodyDef;
 using hapto::engine::SoftSolver;
@@ -35,6 +37,7 @@ void BM_SoftStep(benchmark::State& state) {
   const auto solver = static_cast<SoftSolver>(state.range(1));
   const double youngs = static_cast<double>(state.range(2));
   const double tolerance = std::pow(10.0, -static_cast<double>(state.range(3)));
+  const auto preconditioner = static_cast<PcgPreconditioner>(state.range(4));
   constexpr double kSpacing = 0.005, kStep = 1e-3;
   const TetMesh mesh = hapto::engine::make_grid_tets(
       lines(cells[0], kSpacing), lines(cells[1], kSpacing), lines(cells[2], kSpacing));
@@ -45,6 +48,7 @@ void BM_SoftStep(benchmark::State& state) {
   def.material.rayleigh_alpha_per_s = 1.0;
   def.solver = solver;
   def.pcg.tolerance = tolerance;
+  def.pcg.preconditioner = preconditioner;
   SoftBody body(mesh, def);
   body.fix_below_z(1e-9);
   // the hand: the top nodes near the centre of the top face
@@ -82,17 +86,23 @@ void BM_SoftStep(benchmark::State& state) {
   state.counters["solve_ms"] = solve / n;
   state.counters["fallbacks"] = static_cast<double>(body.pcg_fallbacks());
   state.counters["rotation_iterations"] = rotation_iterations / n;
+  state.counters["refreshes"] = static_cast<double>(body.preconditioner_refreshes());
 }
 
-// (size index, solver, E [Pa], -log10 of the PCG's tolerance); the factorization only up to
-// 10k elements (30k: seconds a step)
+// (size index, solver, E [Pa], -log10 of the PCG's tolerance, preconditioner); block
+// Jacobi (what the step used before the kept incomplete Cholesky) beside the default; the
+// factorization only up to 10k elements (30k: seconds a step)
 void soft_step_args(benchmark::internal::Benchmark* b) {
+  const int pcg = static_cast<int>(SoftSolver::pcg);
+  const int ic = static_cast<int>(PcgPreconditioner::incomplete_cholesky);
+  const int jacobi = static_cast<int>(PcgPreconditioner::block_jacobi);
   for (int size = 0; size < 4; ++size)
     for (int youngs : {10000, 1000000}) {
-      b->Args({size, static_cast<int>(SoftSolver::pcg), youngs, 6});
+      b->Args({size, pcg, youngs, 6, ic});
+      b->Args({size, pcg, youngs, 6, jacobi});
       if (size == 1)
-        for (int t : {4, 8}) b->Args({size, static_cast<int>(SoftSolver::pcg), youngs, t});
-      if (size < 2) b->Args({size, static_cast<int>(SoftSolver::direct), youngs, 6});
+        for (int t : {4, 8}) b->Args({size, pcg, youngs, t, ic});
+      if (size < 2) b->Args({size, static_cast<int>(SoftSolver::direct), youngs, 6, ic});
     }
 }
 BENCHMARK(BM_SoftStep)->Apply(soft_step_args)->Unit(benchmark::kMillisecond);

@@ -22,6 +22,7 @@ hapto_library(engine
   src/soft/constrained_pcg.cpp
   src/soft/corotational_fem.cpp
   src/soft/soft_body.cpp
+  src/soft/soft_contact.cpp
   src/soft/soft_material.cpp
   src/soft/soft_validation.cpp
   src/soft/tet_lattice.cpp

@@ -36,7 +36,8 @@ hapto_test(soft_tests hapto::engine
   soft/beam_test.cpp
   soft/hertz_test.cpp
   soft/soft_body_test.cpp
-  soft/pcg_test.cpp)
+  soft/pcg_test.cpp
+  soft/soft_contact_test.cpp)
 
 # volume meshes other tools wrote (TetGen, and meshio's gmsh, VTK and TetGen writers)
 hapto_test(volume_mesh_tests hapto::engine soft/volume_mesh_file_test.cpp)

@@ -8,7 +8,10 @@
 // fixed, the inclusion's elements (and only they) carry its material, the surface follows
 // the nodes; an organ lattice fixed `touching` a table holds the nodes near the table top
 // and none far above it; a VTK volume mesh compiles with the nodes in its fixed box; a
-// body nothing holds, or one that physics.enabled: false would never step, warns.
+// body nothing holds, or one that physics.enabled: false would never step, warns. An organ
+// held by nothing above a static tray gets the tray (and only the static objects) as an
+// obstacle, no warning, and in the SoftWorld falls onto it and rests there: no node inside,
+// the tray's reaction its weight within 1 %.
 #include <unistd.h>
 
 #include <filesystem>
@@ -18,6 +21,7 @@
 #include <gtest/gtest.h>
 
 #include "hapto/core/errors.hpp"
+#include "hapto/engine/runtime/soft_world.hpp"
 #include "hapto/engine/scene/scene_model.hpp"
 #include "hapto/engine/scene/soft_object_def.hpp"
 #include "hapto/engine/soft/tet_lattice.hpp"
@@ -331,6 +335,52 @@ TEST(SceneSoft, AVolumeMeshCompilesWithItsFixedBoxAndAnUnheldOrUnsteppedBodyWarn
   ASSERT_EQ(off.warnings.size(), 2u);
   EXPECT_NE(off.warnings[0].find("never stepped"), std::string::npos) << off.warnings[0];
   std::filesystem::remove_all(dir);
+}
+
+TEST(SceneSoft, AnOrganHeldByNothingRestsOnTheStaticTray) {
+  const std::string text =
+      "objects:\n"
+      "  - name: organ\n"
+      "    generated: { shape: organ, radius_m: 0.03, subdivisions: 3 }\n"
+      "    pose: { position_m: [0, 0, 0.045] }\n"
+      "    soft:\n"
+      "      youngs_modulus_pa: 20000\n"
+      "      resolution_m: 0.008\n"
+      "  - name: tray\n"
+      "    primitive: box\n"
+      "    half_extent_m: [0.1, 0.1, 0.005]\n"
+      "    pose: { position_m: [0, 0, -0.005] }\n"
+      "  - name: ball\n"
+      "    primitive: sphere\n"
+      "    radius_m: 0.01\n"
+      "    pose: { position_m: [0.2, 0, 0.2] }\n"
+      "    body: { mass_kg: 0.1 }\n";
+  const SceneModel m = compile_scene(parse_scene_text(text, "organ.yaml"));
+  ASSERT_EQ(m.soft.size(), 1u);
+  EXPECT_TRUE(m.warnings.empty()) << m.warnings[0];
+  const SoftObjectModel& s = *m.soft[0];
+  ASSERT_EQ(s.obstacles.size(), 1u);  // the tray; not the dynamic ball, not itself
+  EXPECT_EQ(s.obstacles[0].primitive.kind, ShapeKind::box);
+  double lowest = 1.0;
+  for (const Eigen::Vector3d& p : s.mesh.nodes()) lowest = std::min(lowest, p.z());
+  ASSERT_GT(lowest, 0.0);  // it starts above the tray and falls onto it
+  SoftWorld world(m);
+  const double weight = world.body(0).mass_kg() * 9.81;
+  const HapticState hand;  // not touching
+  double min_z = 1.0, worst = 0.0;
+  const int steps = static_cast<int>(std::lround(2.5 / m.def.physics.step_s));
+  for (int k = 0; k < steps; ++k) {
+    world.step(hand);
+    const Eigen::VectorXd& x = world.body(0).positions();
+    for (Eigen::Index i = 2; i < x.size(); i += 3) min_z = std::min(min_z, x[i]);
+    if (k >= steps - static_cast<int>(std::lround(0.5 / m.def.physics.step_s)))
+      worst = std::max(worst, std::abs(world.body(0).contact_force_n().z() / weight - 1.0));
+  }
+  EXPECT_EQ(world.faults(), 0u);
+  EXPECT_GE(min_z, -1e-9);
+  EXPECT_LE(min_z, 1e-6);  // on the tray
+  EXPECT_LE(worst, 0.01);
+  RecordProperty("reaction_over_weight_worst_error", std::to_string(worst));
 }
 
 }  // namespace

@@ -144,6 +144,30 @@ std::vector<std::uint32_t> fixed_by(const SceneModel& model, const SoftFixedDef&
   return out;
 }
 
+// the static objects other than obj a soft body rests on: primitives at their pose, meshes
+// by the haptic world's BVH (a mesh outside it is not one)
+std::vector<SoftObstacle> obstacles_for(const SceneModel& model, const ObjectDef& obj,
+                                        double reach_m) {
+  std::vector<SoftObstacle> out;
+  const SceneDef& def = model.def;
+  for (std::size_t j = 0; j < def.objects.size(); ++j) {
+    const ObjectDef& other = def.objects[j];
+    if (&other == &obj || other.body.dynamic || other.soft) continue;
+    if (other.source == ObjectDef::Source::primitive) {
+      PrimitiveDef p = other.primitive;
+      p.X_WS = other.X_WO;
+      out.push_back(SoftObstacle::of_primitive(p));
+      continue;
+    }
+    const int w = model.objects[j].world_index;
+    if (w >= 0 && model.haptic_model->is_mesh(w)) {
+      const MeshObjectDef& m = model.haptic_model->mesh(w);
+      out.push_back(SoftObstacle::of_mesh(m.bvh, m.X_WM, reach_m));
+    }
+  }
+  return out;
+}
+
 bool inside(const SoftInclusionDef& inc, const Eigen::Vector3d& p) {
   if (inc.shape == SoftInclusionDef::Shape::sphere) {
     return (p - inc.centre_m).norm() <= inc.radius_m;
@@ -274,11 +298,12 @@ std::vector<std::shared_ptr<const SoftObjectModel>> compile_soft_objects(SceneMo
                ": physics.enabled is false, so the soft body is never stepped (it stands "
                "at rest)");
     }
-    if (m->fixed_nodes.empty()) {
+    m->obstacles = obstacles_for(model, obj, m->node_spacing_m);
+    if (m->fixed_nodes.empty() && m->obstacles.empty()) {
       warn(model, d.at,
            obj.name +
-               ": no node is fixed, so it falls under gravity (soft bodies do not yet "
-               "rest on other objects): add soft.fixed");
+               ": no node is fixed and no static object is there to rest on, so it falls "
+               "under gravity: add soft.fixed or a static object below it");
     }
     // the step: the physics step, or a whole multiple of it
     const double h = def.physics.step_s;
@@ -303,6 +328,7 @@ std::vector<std::shared_ptr<const SoftObjectModel>> compile_soft_objects(SceneMo
 std::unique_ptr<SoftBody> make_soft_body(const SoftObjectModel& model) {
   auto body = std::make_unique<SoftBody>(model.mesh, model.body);
   if (!model.fixed_nodes.empty()) body->fix_nodes(model.fixed_nodes);
+  for (const SoftObstacle& o : model.obstacles) body->add_obstacle(o);
   return body;
 }
 

@@ -63,21 +63,21 @@ Eigen::Matrix3d polar_rotation_svd(const Eigen::Matrix3d& f) {
 // symmetric), so only a <= b is computed
 template <int N>
 void assemble_rotated(const std::vector<Eigen::MatrixXd>& k0,
-                      const std::vector<Eigen::Matrix3d>& rotation, const Eigen::Index* offsets,
+                      const std::vector<Eigen::Matrix3d>& rotation, const std::int32_t* offsets,
                       double* values) noexcept {
   using ElementMatrix = Eigen::Matrix<double, 3 * N, 3 * N>;
   for (std::size_t e = 0; e < k0.size(); ++e) {
     const Eigen::Map<const ElementMatrix> k(k0[e].data());
     const Eigen::Matrix3d& r = rotation[e];
-    const Eigen::Index* offset = offsets + e * static_cast<std::size_t>(3 * N * N);
+    const std::int32_t* offset = offsets + e * static_cast<std::size_t>(3 * N * N);
     for (int b = 0; b < N; ++b)
       for (int a = 0; a <= b; ++a) {
         const Eigen::Matrix3d block = r * k.template block<3, 3>(3 * a, 3 * b) * r.transpose();
-        const Eigen::Index* ab = offset + (a * N + b) * 3;
+        const std::int32_t* ab = offset + (a * N + b) * 3;
         for (int c = 0; c < 3; ++c)
           for (int row = 0; row < 3; ++row) values[ab[c] + row] += block(row, c);
         if (a == b) continue;
-        const Eigen::Index* ba = offset + (b * N + a) * 3;
+        const std::int32_t* ba = offset + (b * N + a) * 3;
         for (int c = 0; c < 3; ++c)
           for (int row = 0; row < 3; ++row) values[ba[c] + row] += block(c, row);
       }
@@ -101,6 +101,49 @@ void add_rotated_force(const TetMesh& mesh, const std::vector<Eigen::MatrixXd>& 
     force.noalias() = Eigen::Map<const ElementMatrix>(k0[e].data()) * local;
     for (int a = 0; a < N; ++a) f.segment<3>(3 * el[a]) -= r * force.template segment<3>(3 * a);
   }
+}
+
+// 4-node elements by their gradients (docs/soft.md, One pattern): with G = R g,
+//   R K0_ab R^T = V [mu (g_a . g_b) I + mu G_b G_a^T + lambda G_a G_b^T],
+// a scalar and two outer products per block where R K0 R^T takes two 3 x 3 products
+void assemble_linear(const std::vector<LinearTet>& tets,
+                     const std::vector<Eigen::Matrix3d>& rotation, const std::int32_t* offsets,
+                     double* values) noexcept {
+  constexpr int kN = TetMesh::kLinear;
+  for (std::size_t e = 0; e < tets.size(); ++e) {
+    const LinearTet& t = tets[e];
+    const Eigen::Matrix<double, 3, 4> g = rotation[e] * t.g;
+    const std::int32_t* offset = offsets + e * static_cast<std::size_t>(3 * kN * kN);
+    for (int b = 0; b < kN; ++b)
+      for (int a = 0; a <= b; ++a) {
+        Eigen::Matrix3d block =
+            t.v_mu * g.col(b) * g.col(a).transpose() + t.v_lambda * g.col(a) * g.col(b).transpose();
+        block.diagonal().array() += t.v_mu * g.col(a).dot(g.col(b));
+        const std::int32_t* ab = offset + (a * kN + b) * 3;
+        for (int c = 0; c < 3; ++c)
+          for (int row = 0; row < 3; ++row) values[ab[c] + row] += block(row, c);
+        if (a == b) continue;
+        const std::int32_t* ba = offset + (b * kN + a) * 3;
+        for (int c = 0; c < 3; ++c)
+          for (int row = 0; row < 3; ++row) values[ba[c] + row] += block(c, row);
+      }
+  }
+}
+
+// the element's stress-like P = V [mu (H + H^T) + lambda tr(H) I] of H = sum_a u_a g_a^T,
+// u_a = R^T x_a - X_a: (K0 u)_a = P g_a and 1/2 u^T K0 u = 1/2 P : H
+Eigen::Matrix3d linear_stress(const LinearTet& t, const Eigen::Matrix3d& r, const TetMesh& mesh,
+                              std::size_t e, const Eigen::VectorXd& rest, const Eigen::VectorXd& x,
+                              Eigen::Matrix3d& h) noexcept {
+  const auto el = mesh.element(e);
+  h.setZero();
+  for (int a = 0; a < TetMesh::kLinear; ++a) {
+    const Eigen::Vector3d u = r.transpose() * x.segment<3>(3 * el[a]) - rest.segment<3>(3 * el[a]);
+    h.noalias() += u * t.g.col(a).transpose();
+  }
+  Eigen::Matrix3d p = t.v_mu * (h + h.transpose());
+  p.diagonal().array() += t.v_lambda * h.trace();
+  return p;
 }
 
 }  // namespace
@@ -134,6 +177,16 @@ CorotationalFem::CorotationalFem(TetMesh mesh, const std::vector<SoftMaterialDef
     Eigen::Matrix3d dm;
     for (int c = 0; c < 3; ++c) dm.col(c) = mesh_.nodes()[el[c + 1]] - mesh_.nodes()[el[0]];
     dm_inverse_[e] = dm.inverse();
+    if (n == TetMesh::kLinear) {
+      // the gradients of N_1..N_3 are the rows of Dm^-1, N_0's their negative sum
+      LinearTet t;
+      t.g.rightCols<3>() = dm_inverse_[e].transpose();
+      t.g.col(0) = -t.g.rightCols<3>().rowwise().sum();
+      const double v = mesh_.volume(e);
+      t.v_mu = v * material(e).lame_mu();
+      t.v_lambda = v * material(e).lame_lambda();
+      linear_.push_back(t);
+    }
     const double m = material(e).density_kg_m3 * mesh_.volume(e);
     for (int a = 0; a < n; ++a) {
       const double share = n == TetMesh::kLinear ? 0.25 : (a < 4 ? 1.0 / 36.0 : 4.0 / 27.0);
@@ -168,7 +221,8 @@ CorotationalFem::CorotationalFem(TetMesh mesh, const std::vector<SoftMaterialDef
           block_offset_[(e * static_cast<std::size_t>(n * n) +
                          static_cast<std::size_t>(a * n + b)) *
                             3 +
-                        static_cast<std::size_t>(c)] = place(3 * el[a], 3 * el[b] + c);
+                        static_cast<std::size_t>(c)] =
+              static_cast<std::int32_t>(place(3 * el[a], 3 * el[b] + c));
   }
 }
 
@@ -194,9 +248,9 @@ void CorotationalFem::update_rotations(const Eigen::VectorXd& x) noexcept {
       for (int it = 0; it < 30 && !settled; ++it) {
         ++iterations;
         const Eigen::Matrix3d next = 0.5 * (g + g.inverse().transpose());
-        // (a change of e leaves an error of about e^2 / 2: below 1e-12, g is orthogonal to
-        // rounding)
-        settled = (next - g).cwiseAbs().maxCoeff() <= 1e-12;
+        // (the iteration converges quadratically: a change of e leaves an error of about
+        // e^2 / 2, so below 1e-7 g is orthogonal to 5e-15, without a step to confirm it)
+        settled = (next - g).cwiseAbs().maxCoeff() <= 1e-7;
         g = next;
       }
     }
@@ -210,16 +264,31 @@ void CorotationalFem::update_rotations(const Eigen::VectorXd& x) noexcept {
 void CorotationalFem::add_elastic_force(const Eigen::VectorXd& x,
                                         Eigen::VectorXd& f) const noexcept {
   if (mesh_.nodes_per_element() == TetMesh::kLinear) {
-    add_rotated_force<TetMesh::kLinear>(mesh_, k0_, rotation_, rest_, x, f);
+    Eigen::Matrix3d h;
+    for (std::size_t e = 0; e < linear_.size(); ++e) {
+      const Eigen::Matrix3d& r = rotation_[e];
+      const Eigen::Matrix3d rp = r * linear_stress(linear_[e], r, mesh_, e, rest_, x, h);
+      const auto el = mesh_.element(e);
+      for (int a = 0; a < TetMesh::kLinear; ++a)
+        f.segment<3>(3 * el[a]).noalias() -= rp * linear_[e].g.col(a);
+    }
   } else {
     add_rotated_force<TetMesh::kQuadratic>(mesh_, k0_, rotation_, rest_, x, f);
   }
 }
 
 double CorotationalFem::elastic_energy(const Eigen::VectorXd& x) const noexcept {
+  double energy = 0.0;
+  if (mesh_.nodes_per_element() == TetMesh::kLinear) {
+    Eigen::Matrix3d h;
+    for (std::size_t e = 0; e < linear_.size(); ++e)
+      energy +=
+          0.5 *
+          linear_stress(linear_[e], rotation_[e], mesh_, e, rest_, x, h).cwiseProduct(h).sum();
+    return energy;
+  }
   const int n = mesh_.nodes_per_element();
   Eigen::VectorXd local(3 * n);
-  double energy = 0.0;
   for (std::size_t e = 0; e < mesh_.element_count(); ++e) {
     const auto el = mesh_.element(e);
     const Eigen::Matrix3d& r = rotation_[e];
@@ -235,7 +304,7 @@ void CorotationalFem::assemble_stiffness(SparseMatrixd& k) const noexcept {
   double* values = k.valuePtr();
   std::fill(values, values + k.nonZeros(), 0.0);
   if (mesh_.nodes_per_element() == TetMesh::kLinear) {
-    assemble_rotated<TetMesh::kLinear>(k0_, rotation_, block_offset_.data(), values);
+    assemble_linear(linear_, rotation_, block_offset_.data(), values);
   } else {
     assemble_rotated<TetMesh::kQuadratic>(k0_, rotation_, block_offset_.data(), values);
   }

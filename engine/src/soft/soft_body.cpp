@@ -72,12 +72,20 @@ SoftBody::SoftBody(TetMesh mesh, const SoftBodyDef& def)
   if (def_.pcg.max_iterations < 1)
     throw InputError(def_.name, 0, 0, "pcg.max_iterations", "must be at least 1");
   v_next_ = Eigen::VectorXd::Zero(n);
+  v_prev_ = Eigen::VectorXd::Zero(n);
   pcg_.prepare(fem_.pattern());
+  contacts_.reset(fem_.mesh().node_count());
   constraints_changed();
+}
+
+void SoftBody::add_obstacle(const SoftObstacle& obstacle) {
+  contacts_.add(obstacle, x_);
+  ++obstacles_;
 }
 
 void SoftBody::constraints_changed() {
   pcg_.set_constrained(fixed_);
+  factor_h_ = 0.0;  // the kept factor was made for other held rows: refreshed next step
   // the factorization's analysis (a fill-reducing ordering) is made when first needed:
   // the direct solver's first step, or a PCG's first fallback
   if (factorization_analysed_) solver_.set_constrained(fem_.pattern(), fixed_);
@@ -131,6 +139,7 @@ bool SoftBody::set_state(const Eigen::VectorXd& x, const Eigen::VectorXd& v) noe
   v_ = v;
   for (std::size_t i = 0; i < fixed_.size(); ++i)
     if (fixed_[i]) v_[static_cast<Eigen::Index>(i)] = 0.0;
+  v_prev_ = v_;  // no trend to extrapolate
   if (def_.corotational) fem_.update_rotations(x_);
   return true;
 }
@@ -147,26 +156,69 @@ void SoftBody::fault(SoftFault why, const Eigen::VectorXd& x0) noexcept {
   last_fault_ = why;
 }
 
-bool SoftBody::solve_step() noexcept {
-  last_pcg_iterations_ = 0;
-  if (def_.solver == SoftSolver::pcg) {
-    v_next_ = v_;  // the last velocity: the start of the iteration
-    const PcgResult r = pcg_.solve(a_, rhs_, v_next_, def_.pcg);
-    last_pcg_iterations_ = r.iterations;
-    if (r.converged) return true;
-    ++pcg_fallbacks_;
-  }
+void SoftBody::refresh_preconditioner(double h) noexcept {
+  if (def_.pcg.preconditioner != PcgPreconditioner::incomplete_cholesky) return;
+  // the factor drifts from A as the rotations turn: refreshed after refresh_steps steps, on
+  // another step size or held set (constraints_changed), or when the iterations double
+  // (not sooner than 10 steps after the last: a transient does not refactor every step)
+  const bool stale = h != factor_h_ ||
+                     steps_ - factor_step_ >= static_cast<std::uint64_t>(def_.pcg.refresh_steps) ||
+                     (factor_iterations_ >= 0 && steps_ - factor_step_ >= 10 &&
+                      last_pcg_iterations_ > 2 * factor_iterations_ + 2);
+  if (!stale) return;
+  pcg_.factor(a_);  // (false: block Jacobi until the next refresh)
+  ++refreshes_;
+  factor_h_ = h;
+  factor_step_ = steps_;
+  factor_iterations_ = -1;
+}
+
+bool SoftBody::solve_factorized() noexcept {
   try {
     if (!factorization_analysed_) {
       // (the analysis allocates: once, on the first step that needs it)
       solver_.analyze(fem_.pattern());
-      solver_.set_constrained(fem_.pattern(), fixed_);
+      held_ = fixed_;
+      solver_.set_constrained(fem_.pattern(), held_);
       factorization_analysed_ = true;
+    }
+    // the nodes in contact held whole (the factorization holds rows, not normals)
+    std::vector<bool> held = fixed_;
+    for (std::uint32_t n : contacts_.nodes())
+      held[3 * n] = held[3 * n + 1] = held[3 * n + 2] = true;
+    if (held != held_) {
+      held_ = held;
+      solver_.set_constrained(fem_.pattern(), held_);
     }
     return solver_.solve(a_, rhs_, nullptr, v_next_);
   } catch (...) {
     return false;  // out of memory: the step fails, the body is frozen
   }
+}
+
+bool SoftBody::solve_step(double h) noexcept {
+  if (def_.solver == SoftSolver::pcg) {
+    refresh_preconditioner(h);
+    // the start of the iteration: the velocity extrapolated from the last two steps
+    if (steps_ > 1) {
+      v_next_ = 2.0 * v_ - v_prev_;
+    } else {
+      v_next_ = v_;
+    }
+    const PcgResult r = pcg_.solve(a_, rhs_, v_next_, def_.pcg);
+    last_pcg_iterations_ = r.iterations;
+    if (factor_iterations_ < 0) factor_iterations_ = r.iterations;
+    if (r.converged) {
+      contacts_.settle(a_, rhs_, v_next_, h);  // each held node's push, from A v - b
+      return true;
+    }
+    ++pcg_fallbacks_;
+  } else {
+    last_pcg_iterations_ = 0;
+  }
+  // (the factorization holds its nodes in contact whole and changes A and b in their rows:
+  // the contacts are kept as they were)
+  return solve_factorized();
 }
 
 void SoftBody::step(double dt_s) noexcept {
@@ -195,10 +247,14 @@ void SoftBody::step(double dt_s) noexcept {
   last_assembly_ms_ = ms_since(t0);
   const auto t1 = std::chrono::steady_clock::now();
   if (!rhs_.allFinite()) return fault(SoftFault::non_finite, x0);
-  if (!solve_step()) return fault(SoftFault::solve_failed, x0);
+  contacts_.detect(x_, v_, h, fixed_);
+  pcg_.set_normals(contacts_.nodes(), contacts_.normals());
+  if (!solve_step(h)) return fault(SoftFault::solve_failed, x0);
   last_solve_ms_ = ms_since(t1);
   x_ = x0 + h * v_next_;
+  v_prev_ = v_;
   v_ = v_next_;
+  contacts_.project(x_, v_, mass, h, fixed_);
   ++steps_;
   if (!x_.allFinite() || !v_.allFinite()) return fault(SoftFault::non_finite, x0);
   double fastest = 0.0;

@@ -67,6 +67,9 @@ TEST(SoftBody, DampedCantileverSettlesAtTheStaticSag) {
 TEST(SoftBody, FreeBodyFallsAsBackwardEulerSaysAndStaysUndeformed) {
   SoftBodyDef def;
   def.material.rayleigh_beta_s = 0.0;
+  // (the scheme's exactness, not the solver's: each step's residual, up to the tolerance
+  // times |b|, moves the centre of mass, so the solve is asked for far below 1e-9 here)
+  def.pcg.tolerance = 1e-13;
   SoftBody body(make_box_tets({0, 0, 0}, {0.02, 0.02, 0.02}, 0.01), def);
   const double h = 0.002;
   const int steps = 50;

@@ -28,7 +28,10 @@ struct SoftObjectModel {
   TetMesh mesh;                            // rest nodes in the world frame [m]
   SoftBodyDef body;                        // material (per element with inclusions), gravity
   std::vector<std::uint32_t> fixed_nodes;  // sorted, each once
-  std::size_t inclusion_elements = 0;      // elements that took an inclusion's material
+  // the scene's static objects (neither dynamic nor soft) it rests on: every primitive, and
+  // every mesh in the haptic world (docs/soft.md, Contact)
+  std::vector<SoftObstacle> obstacles;
+  std::size_t inclusion_elements = 0;  // elements that took an inclusion's material
   // the display surface, in the object's frame at rest, and its vertices embedded in `mesh`
   // (the world frame): embedded_positions on the deformed nodes moves it with the body
   TriangleMesh surface;
@@ -46,7 +49,7 @@ struct SoftObjectModel {
 // multiple of the physics step.
 std::vector<std::shared_ptr<const SoftObjectModel>> compile_soft_objects(SceneModel& model);
 
-// a body to step, at rest on the model's nodes with its fixed nodes held
+// a body to step, at rest on the model's nodes with its fixed nodes held and its obstacles
 std::unique_ptr<SoftBody> make_soft_body(const SoftObjectModel& model);
 
 // the boundary triangles of a tet mesh (faces of one element's corners only), wound

@@ -3,28 +3,44 @@
 //   ConstrainedPcg pcg;
 //   pcg.prepare(pattern);                  // once: the diagonal blocks' places
 //   pcg.set_constrained(flags);            // the held degrees of freedom
+//   pcg.factor(a);                         // optional: an incomplete Cholesky of A, kept
 //   PcgResult r = pcg.solve(a, b, x);      // x warm-starts the iteration
 //
 // The soft body's step matrix (1 + h alpha) M + (h^2 + h beta) K is the mass matrix plus a
-// small multiple of the stiffness at tissue moduli and millisecond steps, so its condition
-// number is near 1 and a preconditioned CG started from the last velocity converges in a
-// few products with A, where a factorization per step costs hundreds of them
-// (docs/soft.md, BENCHMARKS.md). The preconditioner is block Jacobi: the inverse of each
-// node's 3 x 3 diagonal block. Held rows and columns are left out of the iteration (x, r,
-// the search direction and the preconditioned residual are 0 there). No allocation after
-// prepare(); solve() never throws.
+// small multiple of the stiffness at tissue moduli and millisecond steps, so a
+// preconditioned CG started from the last velocity converges in a few products with A,
+// where a factorization per step costs hundreds of them (docs/soft.md, BENCHMARKS.md).
+// The preconditioner is an incomplete Cholesky factor of a step matrix (Eigen's, on A's
+// own pattern in the nodes' order) when factor() made one and the def asks for it, kept
+// across solves while A drifts (its rotations) and refreshed by the caller; otherwise
+// block Jacobi, the inverse of each node's 3 x 3 diagonal block. Held rows and columns
+// are left out of the iteration (x, r, the search direction and the preconditioned
+// residual are 0 there), and so is the normal component of each node given a normal
+// (set_normals: a node sliding on a surface, docs/soft.md, Contact). No allocation in
+// solve(); solve() never throws.
 #pragma once
 
+#include <cstdint>
 #include <vector>
 
 #include <Eigen/Core>
+#include <Eigen/IterativeLinearSolvers>
 #include <Eigen/SparseCore>
 
 namespace hapto::engine {
 
+enum class PcgPreconditioner : std::uint8_t {
+  incomplete_cholesky,  // the kept factor when there is one (the default), else block Jacobi
+  block_jacobi,         // each node's 3 x 3 diagonal block, from A itself at every solve
+};
+
 struct PcgDef {
   double tolerance = 1e-6;    // stop when |r| <= tolerance |b| (b's held entries zero)
   int max_iterations = 2000;  // then converged = false
+  PcgPreconditioner preconditioner = PcgPreconditioner::incomplete_cholesky;
+  // SoftBody: the factor is refreshed after this many steps, when the step or the held
+  // nodes change, or when a solve takes over twice the iterations of the first one on it
+  int refresh_steps = 500;
 };
 
 struct PcgResult {
@@ -48,15 +64,47 @@ class ConstrainedPcg {
   PcgResult solve(const SparseMatrixd& a, const Eigen::VectorXd& b, Eigen::VectorXd& x,
                   const PcgDef& def = {}) noexcept;
 
+  // the incomplete Cholesky factor of a (the prepared pattern; held rows and columns taken
+  // as the identity's) that solve() preconditions with from now on; false (and no factor:
+  // block Jacobi) when it fails. Allocates; never throws
+  bool factor(const SparseMatrixd& a) noexcept;
+  bool factored() const noexcept { return factored_; }
+  void drop_factor() noexcept { factored_ = false; }
+
+  // the nodes whose velocity along a unit normal is held at 0 (they slide on a surface);
+  // replaces the last list; at most one per node, no allocation after prepare()
+  void set_normals(const std::vector<std::uint32_t>& nodes,
+                   const std::vector<Eigen::Vector3d>& normals) noexcept;
+
  private:
-  void precondition(const Eigen::VectorXd& r, Eigen::VectorXd& z) const noexcept;
+  void precondition(const Eigen::VectorXd& r, Eigen::VectorXd& z, bool ic) noexcept;
   bool invert_blocks(const SparseMatrixd& a) noexcept;
+  void filter(Eigen::VectorXd& v) const noexcept;       // held entries and normals to 0
+  void block_factor();                                  // ic_'s L into the node blocks
+  void block_solve(Eigen::VectorXd& z) const noexcept;  // z <- L^-T L^-1 z
+  // q = A p by node columns: a node's three columns share their rows, in triples (the
+  // pattern's, checked by prepare()), so one row index serves a 3 x 3 block
+  void product(const SparseMatrixd& a, const Eigen::VectorXd& p, Eigen::VectorXd& q) const noexcept;
 
   Eigen::Index size_ = 0;
   std::vector<Eigen::Index> block_places_;      // 9 per node, column-major in the block
   std::vector<Eigen::Matrix3d> block_inverse_;  // per node
   Eigen::VectorXd free_;                        // 1 on free degrees of freedom, 0 on held
-  Eigen::VectorXd r_, z_, p_, q_;
+  Eigen::VectorXd r_, z_, p_, q_, t_;
+  std::vector<std::uint32_t> normal_nodes_;
+  std::vector<Eigen::Vector3d> normals_;
+  // the incomplete factor, and A with the held rows and columns as the identity's
+  Eigen::IncompleteCholesky<double, Eigen::Lower, Eigen::NaturalOrdering<int>> ic_;
+  // its L by 3 x 3 node blocks (a node's three columns together: a ninth of the indices, and
+  // the products in registers), which precondition() solves with: per node J, the inverse
+  // of its lower-triangular diagonal block, and the blocks (I, J), I > J, below it
+  std::vector<Eigen::Matrix3d> diagonal_inverse_, below_;
+  std::vector<int> below_start_, below_row_;
+  std::vector<int> slot_;  // factor(): per node, its block's place in the column being built
+  SparseMatrixd held_a_;
+  std::vector<Eigen::Index> held_off_, held_diag_;  // value places in held_a_
+  bool analysed_ = false, factored_ = false;
+  bool node_blocks_ = false;  // the pattern is by node blocks (product() may use them)
 };
 
 }  // namespace hapto::engine

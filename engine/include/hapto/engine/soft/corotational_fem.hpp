@@ -24,6 +24,13 @@ namespace hapto::engine {
 
 using SparseMatrixd = Eigen::SparseMatrix<double>;
 
+// a 4-node element as the step uses it: its shape functions' gradients (columns, constant
+// over the element) and its volume times the Lame parameters
+struct LinearTet {
+  Eigen::Matrix<double, 3, 4> g = Eigen::Matrix<double, 3, 4>::Zero();  // [1/m]
+  double v_mu = 0.0, v_lambda = 0.0;                                    // [N m]
+};
+
 class CorotationalFem {
  public:
   // one material for every element, or one per element (inclusions); each is checked
@@ -65,11 +72,12 @@ class CorotationalFem {
   std::vector<SoftMaterialDef> materials_;
   Eigen::VectorXd rest_, mass_;
   std::vector<Eigen::MatrixXd> k0_;
+  std::vector<LinearTet> linear_;  // 4-node meshes: the gradients the step works with
   std::vector<Eigen::Matrix3d> dm_inverse_, rotation_;
   SparseMatrixd pattern_;
   std::vector<Eigen::Index> diagonal_;
   // per element, per node pair (a, b), per column c: where (3 n_a, 3 n_b + c) is stored
-  std::vector<Eigen::Index> block_offset_;
+  std::vector<std::int32_t> block_offset_;  // (32 bits: half the bytes the assembly reads)
   double last_iterations_ = 0.0;
 };
 

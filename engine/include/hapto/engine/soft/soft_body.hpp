@@ -8,12 +8,14 @@
 // One step (docs/soft.md), h = dt, K the co-rotated stiffness at the step's start:
 //   ((1 + h alpha) M + (h^2 + h beta) K) v1 = M v0 + h (f_elastic(x0) + f_ext + M g)
 //   x1 = x0 + h v1
-// with the fixed nodes' rows and columns held at v = 0. The matrix has one pattern for the
-// body's life. It is solved by block-Jacobi preconditioned conjugate gradients started
-// from the last velocity (constrained_pcg.hpp; a few iterations at tissue moduli), or with
+// with the fixed nodes' rows and columns held at v = 0, and the normal velocity of the
+// nodes resting on an obstacle (add_obstacle, soft_contact.hpp). The matrix has one pattern
+// for the body's life. It is solved by conjugate gradients started from the last velocity,
+// preconditioned by an incomplete Cholesky factor of the step matrix kept across steps and
+// refreshed every PcgDef::refresh_steps steps (constrained_pcg.hpp), or with
 // SoftSolver::direct by a sparse LDL^T analysed once and factorized each step; a PCG that
 // does not converge within its iterations falls back to the factorization for that step
-// (counted in pcg_fallbacks()).
+// (counted in pcg_fallbacks(); the nodes in contact are held whole in it).
 //
 // A step whose state goes non-finite, whose solve fails, whose fastest node exceeds
 // max_speed_m_s or whose energy exceeds the limit is undone: the body keeps its last good
@@ -29,6 +31,7 @@
 
 #include "hapto/engine/soft/constrained_pcg.hpp"
 #include "hapto/engine/soft/corotational_fem.hpp"
+#include "hapto/engine/soft/soft_contact.hpp"
 #include "hapto/engine/soft/soft_material.hpp"
 #include "hapto/engine/soft/tet_mesh.hpp"
 
@@ -68,6 +71,14 @@ class SoftBody {
   std::size_t fixed_count() const noexcept;
   bool is_fixed(std::size_t node) const noexcept { return fixed_[3 * node]; }
 
+  // a static object the body rests on (soft_contact.hpp); the nodes inside it now are
+  // left out of it
+  void add_obstacle(const SoftObstacle& obstacle);
+  std::size_t obstacle_count() const noexcept { return obstacles_; }
+  // the obstacles' total force on the body at the last step [N], and the nodes touching
+  const Eigen::Vector3d& contact_force_n() const noexcept { return contacts_.force_n(); }
+  std::size_t contact_nodes() const noexcept { return contacts_.touching(); }
+
   // an external force on a node, held until changed [N]
   void set_external_force(std::size_t node, const Eigen::Vector3d& f_n) noexcept;
   void clear_external_forces() noexcept;
@@ -97,6 +108,8 @@ class SoftBody {
   // SoftSolver::pcg: the last step's iterations, and the steps it needed the factorization
   int last_pcg_iterations() const noexcept { return last_pcg_iterations_; }
   std::uint64_t pcg_fallbacks() const noexcept { return pcg_fallbacks_; }
+  // the incomplete Cholesky factorizations made (PcgPreconditioner::incomplete_cholesky)
+  std::uint64_t preconditioner_refreshes() const noexcept { return refreshes_; }
 
   const CorotationalFem& fem() const noexcept { return fem_; }
   const TetMesh& mesh() const noexcept { return fem_.mesh(); }
@@ -104,11 +117,14 @@ class SoftBody {
  private:
   void fault(SoftFault why, const Eigen::VectorXd& x0) noexcept;
   void constraints_changed();
-  bool solve_step() noexcept;  // A v_next = rhs
+  bool solve_step(double h) noexcept;  // A v_next = rhs
+  void refresh_preconditioner(double h) noexcept;
+  bool solve_factorized() noexcept;
 
   SoftBodyDef def_;
   CorotationalFem fem_;
   Eigen::VectorXd x_, v_, f_ext_, force_, rhs_, v_next_;
+  Eigen::VectorXd v_prev_;  // the velocity before the last step (the warm start's trend)
   SparseMatrixd k_, a_;
   ConstrainedSolver solver_;
   ConstrainedPcg pcg_;
@@ -121,6 +137,14 @@ class SoftBody {
   double last_step_ms_ = 0.0, last_assembly_ms_ = 0.0, last_solve_ms_ = 0.0;
   int last_pcg_iterations_ = 0;
   std::uint64_t pcg_fallbacks_ = 0;
+  // the kept incomplete factor: made at step factor_step_ for step factor_h_, its first
+  // solve's iterations (-1: none yet)
+  std::uint64_t refreshes_ = 0, factor_step_ = 0;
+  double factor_h_ = 0.0;
+  int factor_iterations_ = -1;
+  SoftContacts contacts_;
+  std::size_t obstacles_ = 0;
+  std::vector<bool> held_;  // the factorization's held rows: fixed_, and nodes in contact
 };
 
 }  // namespace hapto::engine
