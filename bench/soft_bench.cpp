@@ -10,6 +10,7 @@
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include "hapto/engine/soft/soft_body.hpp"
@@ -49,6 +50,9 @@ void BM_SoftStep(benchmark::State& state) {
   def.solver = solver;
   def.pcg.tolerance = tolerance;
   def.pcg.preconditioner = preconditioner;
+  // (the factor at every size, to measure it: by default bodies above 4,000 nodes take
+  // block Jacobi, from what this measures)
+  def.pcg.incomplete_cholesky_max_nodes = std::numeric_limits<int>::max();
   SoftBody body(mesh, def);
   body.fix_below_z(1e-9);
   // the hand: the top nodes near the centre of the top face

@@ -10,6 +10,16 @@
 
 namespace hapto::engine {
 
+namespace {
+
+// the product by node blocks up to this many nodes, Eigen's above (measured per CG
+// iteration, bench_soft's block-Jacobi rows: 2,100 nodes 0.08 against 0.13 ms, 6,076 nodes
+// 0.25 against 0.39 ms, 18,900 nodes 2.1 against 1.4 ms: once A is far larger than the
+// cache, Eigen's one stream through the values beats the node's three)
+constexpr Eigen::Index kNodeBlockProductMaxNodes = 10000;
+
+}  // namespace
+
 void ConstrainedPcg::prepare(const SparseMatrixd& pattern) {
   HAPTO_ASSERT(pattern.rows() == pattern.cols() && pattern.rows() % 3 == 0,
                "a square pattern of whole nodes");
@@ -95,7 +105,7 @@ void ConstrainedPcg::filter(Eigen::VectorXd& v) const noexcept {
 
 void ConstrainedPcg::product(const SparseMatrixd& a, const Eigen::VectorXd& p,
                              Eigen::VectorXd& q) const noexcept {
-  if (!node_blocks_) {
+  if (!node_blocks_ || size_ > 3 * kNodeBlockProductMaxNodes) {
     // (A is symmetric: A^T p reads each stored column once and writes one entry, where
     // A p would scatter into q)
     q.noalias() = a.transpose() * p;

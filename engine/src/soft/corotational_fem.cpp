@@ -112,20 +112,27 @@ void assemble_linear(const std::vector<LinearTet>& tets,
   constexpr int kN = TetMesh::kLinear;
   for (std::size_t e = 0; e < tets.size(); ++e) {
     const LinearTet& t = tets[e];
-    const Eigen::Matrix<double, 3, 4> g = rotation[e] * t.g;
+    const Eigen::Matrix3d& r = rotation[e];
+    double g[kN][3];  // (scalar loops: Eigen's small outer products did not unroll as well)
+    for (int a = 0; a < kN; ++a)
+      for (int i = 0; i < 3; ++i)
+        g[a][i] = r(i, 0) * t.g(0, a) + r(i, 1) * t.g(1, a) + r(i, 2) * t.g(2, a);
     const std::int32_t* offset = offsets + e * static_cast<std::size_t>(3 * kN * kN);
     for (int b = 0; b < kN; ++b)
       for (int a = 0; a <= b; ++a) {
-        Eigen::Matrix3d block =
-            t.v_mu * g.col(b) * g.col(a).transpose() + t.v_lambda * g.col(a) * g.col(b).transpose();
-        block.diagonal().array() += t.v_mu * g.col(a).dot(g.col(b));
+        const double d = t.v_mu * (g[a][0] * g[b][0] + g[a][1] * g[b][1] + g[a][2] * g[b][2]);
+        double block[3][3];  // [row][column]
+        for (int row = 0; row < 3; ++row)
+          for (int c = 0; c < 3; ++c)
+            block[row][c] = t.v_mu * g[b][row] * g[a][c] + t.v_lambda * g[a][row] * g[b][c] +
+                            (row == c ? d : 0.0);
         const std::int32_t* ab = offset + (a * kN + b) * 3;
         for (int c = 0; c < 3; ++c)
-          for (int row = 0; row < 3; ++row) values[ab[c] + row] += block(row, c);
+          for (int row = 0; row < 3; ++row) values[ab[c] + row] += block[row][c];
         if (a == b) continue;
         const std::int32_t* ba = offset + (b * kN + a) * 3;
         for (int c = 0; c < 3; ++c)
-          for (int row = 0; row < 3; ++row) values[ba[c] + row] += block(c, row);
+          for (int row = 0; row < 3; ++row) values[ba[c] + row] += block[c][row];
       }
   }
 }

@@ -157,7 +157,9 @@ void SoftBody::fault(SoftFault why, const Eigen::VectorXd& x0) noexcept {
 }
 
 void SoftBody::refresh_preconditioner(double h) noexcept {
-  if (def_.pcg.preconditioner != PcgPreconditioner::incomplete_cholesky) return;
+  if (def_.pcg.preconditioner != PcgPreconditioner::incomplete_cholesky ||
+      mesh().node_count() > static_cast<std::size_t>(def_.pcg.incomplete_cholesky_max_nodes))
+    return;  // (no factor: block Jacobi)
   // the factor drifts from A as the rotations turn: refreshed after refresh_steps steps, on
   // another step size or held set (constraints_changed), or when the iterations double
   // (not sooner than 10 steps after the last: a transient does not refactor every step)

@@ -41,6 +41,10 @@ struct PcgDef {
   // SoftBody: the factor is refreshed after this many steps, when the step or the held
   // nodes change, or when a solve takes over twice the iterations of the first one on it
   int refresh_steps = 500;
+  // SoftBody: above this many nodes block Jacobi all the same (measured, BENCHMARKS.md: the
+  // factor's solves cost more than the iterations they save once it outgrows the cache,
+  // 30k elements at 10 kPa)
+  int incomplete_cholesky_max_nodes = 4000;
 };
 
 struct PcgResult {
