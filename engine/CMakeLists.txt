@@ -33,6 +33,7 @@ hapto_library(engine
   src/soft/volume_mesh_text.cpp
   src/soft/volume_mesh_vtk.cpp
   src/haptics/haptic_bodies.cpp
+  src/haptics/haptic_soft.cpp
   src/haptics/haptic_effects.cpp
   src/haptics/virtual_fixtures.cpp
   src/haptics/haptic_loop.cpp

@@ -2,8 +2,8 @@
 #
 # The block (40 x 40 x 20 mm, E = 25 kPa, nu = 0.45, tet4 cells of 5 mm, stepped every
 # 4 ms) is held where it touches the table; the hand comes down on its middle, presses for
-# a second and lifts.
-# The haptic surface stays the rest surface (issue 16 feels the dent); the frames show it.
+# a second and lifts. The hand feels the dented surface through the tissue's local model
+# (docs/soft.md, Feeling it); the frames show the dent.
 name: soft_block
 objects:
   - name: block
@@ -43,6 +43,6 @@ run:
     trajectory:
       - { t_s: 0.0, position_m: [0.045, 0.0, 0.05] }    # 1 cm above the block
       - { t_s: 0.8, position_m: [0.045, 0.0, 0.05] }    # the block settles under gravity
-      - { t_s: 1.4, position_m: [0.045, 0.0, 0.0385] }  # pressed: 1.5 mm into the rest surface
-      - { t_s: 2.4, position_m: [0.045, 0.0, 0.0385] }
+      - { t_s: 1.4, position_m: [0.045, 0.0, 0.0355] }  # pressed: 4.5 mm into the rest surface
+      - { t_s: 2.4, position_m: [0.045, 0.0, 0.0355] }
       - { t_s: 2.8, position_m: [0.045, 0.0, 0.05] }    # lifted: the block springs back

@@ -104,10 +104,11 @@ TEST(CaptureSoft, TheFramesShowTheDentWhereTheHandPresses) {
   EXPECT_LT(before.n, during.n / 5) << before.n << " before, " << during.n << " during";
   EXPECT_LT(std::hypot(during.x - c->x(), during.y - c->y()), 0.5 * radius)
       << during.x << "," << during.y << " vs " << c->x() << "," << c->y();
-  // before -> during: the soft block changes more there than the rigid one
+  // before -> during: the soft block changes more there than the rigid one (both show the
+  // tool coming down and its force; only the soft one dents, the tool sinking with it)
   const Changed soft_press = changed(frame(soft_out, 15), frame(soft_out, 50), *c, radius);
   const Changed rigid_press = changed(frame(rigid_out, 15), frame(rigid_out, 50), *c, radius);
-  EXPECT_GT(soft_press.n, rigid_press.n + during.n / 2)
+  EXPECT_GT(soft_press.n, rigid_press.n + during.n / 5)
       << soft_press.n << " soft, " << rigid_press.n << " rigid";
 }
 

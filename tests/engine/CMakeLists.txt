@@ -47,3 +47,6 @@ hapto_test(scene_soft_tests hapto::engine scene_soft_test.cpp)
 
 # soft bodies on the physics thread: the hand's dent, the step multiple, a blow-up frozen
 hapto_test(soft_runtime_tests hapto::engine soft_runtime_test.cpp)
+
+# feeling soft bodies at 1 kHz: the deformed surface, static agreement, continuity
+hapto_test(soft_haptics_tests hapto::engine soft_haptics_test.cpp)

@@ -117,7 +117,8 @@ TEST(SoftRuntime, ABlowUpIsFrozenCountedAndNothingNonFiniteLeaves) {
   for (const Eigen::Vector3d& p : world.surface_W(0)) EXPECT_TRUE(p.allFinite());
   // a hand with a non-finite force is ignored
   hand.in_contact = true;
-  hand.proxy_W = Eigen::Vector3d(0, 0, 0.02);
+  hand.contact_object = world.world_object(0);
+  hand.proxy_W = hand.contact_point_W = Eigen::Vector3d(0, 0, 0.02);
   hand.force_W = Eigen::Vector3d(0, 0, std::nan(""));
   world.step(hand);
   EXPECT_TRUE(world.hand_force_n(0).isZero());
@@ -136,8 +137,10 @@ TEST(SoftRuntime, TwoHandsPressingOneBodyAddTheirReactions) {
   HapticState hands[2];
   for (int i = 0; i < 2; ++i) {
     hands[i].in_contact = true;
+    hands[i].contact_object = world.world_object(0);
     hands[i].proxy_W =
         Eigen::Vector3d(centre.x() + (i ? 0.25 : -0.25) * (hi.x() - lo.x()), centre.y(), hi.z());
+    hands[i].contact_point_W = hands[i].proxy_W;
     hands[i].force_W = Eigen::Vector3d(0.0, 0.0, i ? 0.3 : 0.5);  // pushed up: they press down
   }
   const std::size_t under_a = nearest_node(m, hands[0].proxy_W);

@@ -18,6 +18,8 @@
 #include "hapto/engine/haptics/haptic_loop.hpp"
 #include "hapto/engine/haptics/proxy.hpp"
 #include "hapto/engine/haptics/recording.hpp"
+#include "hapto/engine/runtime/soft_world.hpp"
+#include "path_device.hpp"
 
 namespace {
 std::atomic<long> g_allocations{0};
@@ -283,6 +285,42 @@ TEST(HapticTick, AllocatesNothingWithMovingBodiesAndARecorder) {
   EXPECT_EQ(after - before, 0);
   // the box was pushed: its impulse sum points down
   EXPECT_LT(loop->bodies().impulses().linear[0].z(), -1e-3);
+}
+
+TEST(HapticTick, AllocatesNothingOnADentingSoftBody) {
+  REQUIRE_COUNTER();
+  // scenes/soft_block.yaml pressed 3 mm in and slid: a new deformed surface every 4 ticks
+  // (taken in place, the proxy carried on it) and the local model softening the force.
+  // The soft steps are the physics thread's (they may allocate): only the ticks count
+  const SceneModel scene = load_scene(std::string(HAPTO_SOURCE_DIR) + "/scenes/soft_block.yaml");
+  SoftWorld soft(scene);
+  HapticExchange exchange;
+  soft.add_channels(exchange);
+  const Eigen::Vector3d offset = scene.def.workspace.offset;
+  hapto_test::PathDevice dev([offset](double t, Eigen::Vector3d& p, Eigen::Vector3d& v) {
+    const double x = 0.004 * std::sin(2.0 * t);
+    p = Eigen::Vector3d(x, 0.0, std::max(0.017, 0.025 - 0.01 * t)) - offset;
+    v = Eigen::Vector3d(0.008 * std::cos(2.0 * t), 0.0, t < 0.8 ? -0.01 : 0.0);
+  });
+  HapticLoopDef ld = hapto_test::loop_def();
+  ld.workspace = scene.def.workspace;
+  auto loop = std::make_unique<HapticLoop>(dev, HapticWorld(scene.haptic_model), ld, &exchange);
+  long ticking = 0;
+  auto tick = [&](int k, bool count) {
+    const long before = g_allocations.load();
+    loop->tick();
+    if (count) ticking += g_allocations.load() - before;
+    dev.advance(1e-3);
+    if (k % scene.soft[0]->physics_steps_per_step != 0) return;
+    const HapticState s = loop->state();
+    for (int i = 0; i < scene.soft[0]->physics_steps_per_step; ++i) soft.step(s);
+    soft.publish(exchange, 0);
+  };
+  for (int k = 0; k < 1000; ++k) tick(k, false);  // warm-up: down into the block
+  for (int k = 1000; k < 3000; ++k) tick(k, true);
+  EXPECT_TRUE(loop->state().in_contact);
+  EXPECT_GT(loop->state().soft_step, 400u);
+  EXPECT_EQ(ticking, 0);
 }
 
 }  // namespace

@@ -84,12 +84,14 @@ bool closest_callback(RTCPointQueryFunctionArguments* args) {
 struct MeshBvh::Impl {
   std::shared_ptr<SharedDevice> shared = shared_device();
   RTCScene scene = nullptr;
+  RTCGeometry geometry = nullptr;  // the scene's one, kept by the scene
   ~Impl() {
     if (scene) rtcReleaseScene(scene);  // (before the device it was made on)
   }
 };
 
-MeshBvh::MeshBvh(const TriangleMesh& mesh) : impl_(std::make_unique<Impl>()), mesh_(mesh) {
+MeshBvh::MeshBvh(const TriangleMesh& mesh, MeshBvhDef def)
+    : impl_(std::make_unique<Impl>()), mesh_(mesh), def_(def) {
   if (mesh_.triangles.empty() || mesh_.vertices.empty()) {
     throw std::runtime_error("MeshBvh: the mesh is empty");
   }
@@ -101,9 +103,11 @@ MeshBvh::MeshBvh(const TriangleMesh& mesh) : impl_(std::make_unique<Impl>()), me
   const long long bytes_before = shared.bytes.load();
   RTCDevice device = shared.device;
   impl_->scene = rtcNewScene(device);
-  rtcSetSceneFlags(impl_->scene, RTC_SCENE_FLAG_ROBUST);
+  rtcSetSceneFlags(impl_->scene, def_.deformable ? RTC_SCENE_FLAG_ROBUST | RTC_SCENE_FLAG_DYNAMIC
+                                                 : RTC_SCENE_FLAG_ROBUST);
   rtcSetSceneBuildQuality(impl_->scene, RTC_BUILD_QUALITY_MEDIUM);
   RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
+  if (def_.deformable) rtcSetGeometryBuildQuality(geom, RTC_BUILD_QUALITY_REFIT);
   auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0,
                                                         RTC_FORMAT_FLOAT3, 3 * sizeof(float),
                                                         mesh_.vertices.size()));
@@ -125,6 +129,7 @@ MeshBvh::MeshBvh(const TriangleMesh& mesh) : impl_(std::make_unique<Impl>()), me
   }
   rtcCommitGeometry(geom);
   rtcAttachGeometry(impl_->scene, geom);
+  impl_->geometry = geom;
   rtcReleaseGeometry(geom);
   rtcCommitScene(impl_->scene);
   const RTCError err = rtcGetDeviceError(device);
@@ -132,6 +137,7 @@ MeshBvh::MeshBvh(const TriangleMesh& mesh) : impl_(std::make_unique<Impl>()), me
     throw std::runtime_error("Embree: building the BVH failed (error " +
                              std::to_string(static_cast<int>(err)) + ")");
   }
+  diagonal_m_ = mesh_.scale();
   build_ms_ =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   memory_bytes_ =
@@ -139,6 +145,26 @@ MeshBvh::MeshBvh(const TriangleMesh& mesh) : impl_(std::make_unique<Impl>()), me
 }
 
 MeshBvh::~MeshBvh() = default;
+
+bool MeshBvh::refit(const std::vector<Eigen::Vector3d>& vertices) {
+  if (!def_.deformable || vertices.size() != mesh_.vertices.size()) return false;
+  for (const Eigen::Vector3d& p : vertices)
+    if (!p.allFinite()) return false;
+  auto* v =
+      static_cast<float*>(rtcGetGeometryBufferData(impl_->geometry, RTC_BUFFER_TYPE_VERTEX, 0));
+  for (std::size_t i = 0; i < vertices.size(); ++i) {
+    mesh_.vertices[i] = vertices[i].cast<float>();
+    v[3 * i] = mesh_.vertices[i].x();
+    v[3 * i + 1] = mesh_.vertices[i].y();
+    v[3 * i + 2] = mesh_.vertices[i].z();
+  }
+  if (!mesh_.vertex_normals.empty()) compute_vertex_normals(mesh_);
+  diagonal_m_ = mesh_.scale();
+  rtcUpdateGeometryBuffer(impl_->geometry, RTC_BUFFER_TYPE_VERTEX, 0);
+  rtcCommitGeometry(impl_->geometry);
+  rtcCommitScene(impl_->scene);
+  return rtcGetDeviceError(impl_->shared->device) == RTC_ERROR_NONE;
+}
 
 const void* MeshBvh::device() const noexcept { return impl_->shared->device; }
 

@@ -39,6 +39,7 @@ HapticLoop::HapticLoop(std::unique_ptr<device::KinematicDevice> owned, device::H
       owned_exchange_(exchange ? nullptr : std::make_unique<HapticExchange>()),
       exchange_(exchange ? *exchange : *owned_exchange_),
       bodies_(def.bodies, def.grasp, exchange_),
+      soft_(exchange_),
       def_(def),
       period_s_(1.0 / def.rate_hz) {
   if (!(def_.rate_hz >= 500.0 && def_.rate_hz <= 4000.0)) {
@@ -129,7 +130,10 @@ void HapticLoop::kinematics_stage(TickData& k) noexcept {
 }
 
 void HapticLoop::bodies_stage(TickData&) noexcept {
-  bodies_.update_poses(world_, proxy_, def_.proxy.tolerance_rel * world_.scale());
+  const double tol = def_.proxy.tolerance_rel * world_.scale();
+  bodies_.update_poses(world_, proxy_, tol);
+  // soft bodies: their newest surfaces, the proxy carried on them
+  if (!soft_.empty()) soft_.update_surfaces(world_, proxy_, def_.proxy.radius, tol);
 }
 
 void HapticLoop::contact_stage(TickData& k) noexcept {
@@ -141,6 +145,8 @@ void HapticLoop::contact_stage(TickData& k) noexcept {
   const int touched = proxy_.plane_count > 0 ? proxy_.planes[0].object : -1;
   const Eigen::Vector3d v_rel = k.v_W - bodies_.surface_velocity(touched, proxy_.position);
   k.contact = contact_force(world_, proxy_, k.p_W, v_rel);
+  // soft tissue: the local model between its steps
+  if (!soft_.empty() && def_.soft_local_model) soft_.soften(world_, k.contact);
   // effects: the touched object's on the contact, the others' fields on the hand
   if (!effect_objects_.empty()) effects(k);
   // guidance fixtures: fields on the hand
@@ -262,12 +268,17 @@ void HapticLoop::publish_stage(TickData& k) noexcept {
   state_.tool_W = k.p_W;
   state_.tool_v_W = k.v_W;
   state_.proxy_W = proxy_.position;
+  state_.proxy_radius_m = def_.proxy.radius;
   state_.force_W = def_.workspace.rotation * k.F_D;
   max_force_n_ = std::max(max_force_n_, state_.force_W.norm());
   state_.tau = joints ? joints->sent.tau : Eigen::Vector3d::Zero();
   state_.gripper_angle = k.sample.gripper_rad;
   state_.gripper_tau = joints ? joints->sent.gripper_tau : 0.0;
   state_.in_contact = proxy_.in_contact;
+  state_.contact_object = proxy_.in_contact ? k.contact.object : -1;
+  state_.contact_point_W = proxy_.position - def_.proxy.radius * k.contact.normal;
+  state_.contact_triangle = proxy_.plane_count > 0 ? proxy_.planes[0].triangle : 0;
+  state_.soft_step = soft_.surface_step(state_.contact_object);
   state_.force_enabled = !k.zero;
   state_.grasped_body = bodies_.grasped();
   state_.poses_step = bodies_.poses_step();

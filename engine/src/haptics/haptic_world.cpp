@@ -18,6 +18,7 @@ HapticWorldState::HapticWorldState(const HapticModel& model) {
   enabled.assign(n, 1);
   movable.assign(n, 0);
   culled.assign(n, 0);
+  deformed.assign(n, nullptr);
   always.v.reserve(n);
   for (int i = 0; i < model.object_count(); ++i) {
     if (model.in_broadphase(i)) {
@@ -74,6 +75,29 @@ void HapticWorld::set_pose(int object, const Eigen::Isometry3d& X_WO) noexcept {
   if (model_->is_mesh(object)) state_.X_MW[i] = X_WO.inverse();
 }
 
+void HapticWorld::set_deformed(int object, const MeshBvh* surface_W) noexcept {
+  if (object < 0 || object >= object_count()) return;
+  set_movable(object);
+  state_.deformed[static_cast<std::size_t>(object)] = surface_W;
+}
+
+const MeshBvh& HapticWorld::bvh_now(int object) const noexcept {
+  const MeshBvh* d = state_.deformed[static_cast<std::size_t>(object)];
+  return d ? *d : *model_->mesh(object).bvh;
+}
+
+const Eigen::Isometry3d& HapticWorld::X_WM(int object) const noexcept {
+  static const Eigen::Isometry3d identity = Eigen::Isometry3d::Identity();
+  const auto i = static_cast<std::size_t>(object);
+  return state_.deformed[i] ? identity : state_.X_WO[i];
+}
+
+const Eigen::Isometry3d& HapticWorld::X_MW(int object) const noexcept {
+  static const Eigen::Isometry3d identity = Eigen::Isometry3d::Identity();
+  const auto i = static_cast<std::size_t>(object);
+  return state_.deformed[i] ? identity : state_.X_MW[i];
+}
+
 void HapticWorld::set_enabled(int object, bool enabled) noexcept {
   if (object < 0 || object >= object_count()) return;
   state_.enabled[static_cast<std::size_t>(object)] = enabled ? 1 : 0;
@@ -82,14 +106,16 @@ void HapticWorld::set_enabled(int object, bool enabled) noexcept {
 bool HapticWorld::contains(int object, const Eigen::Vector3d& p_W) const noexcept {
   if (object < 0 || object >= object_count() || !p_W.allFinite()) return false;
   const auto i = static_cast<std::size_t>(object);
-  if (!model_->is_mesh(object)) {
+  if (!is_mesh_now(object)) {
     return closest_on_primitive(model_->primitive(object), state_.X_WO[i], p_W).signed_distance <
            0.0;
   }
   // from inside a closed mesh every ray leaves through the back of a face
-  const MeshBvh& bvh = *model_->mesh(object).bvh;
-  const Eigen::Vector3d p_M = state_.X_MW[i] * p_W;
-  const double reach = model_->mesh_reach(object);
+  const MeshBvh& bvh = bvh_now(object);
+  const Eigen::Vector3d p_M = X_MW(object) * p_W;
+  const MeshBvh* deformed_W = state_.deformed[i];
+  const double reach =
+      deformed_W ? 4.0 * deformed_W->diagonal_m() + 1e-3 : model_->mesh_reach(object);
   for (int axis = 0; axis < 6; ++axis) {
     Eigen::Vector3d d = Eigen::Vector3d::Zero();
     d[axis / 2] = axis % 2 == 0 ? reach : -reach;
@@ -102,22 +128,21 @@ bool HapticWorld::contains(int object, const Eigen::Vector3d& p_W) const noexcep
 void HapticWorld::cast_mesh(int object, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
                             WorldHit& best) const noexcept {
   // in the mesh's own frame
-  const auto i = static_cast<std::size_t>(object);
-  const MeshObjectDef& m = model_->mesh(object);
-  const Eigen::Vector3d a_M = state_.X_MW[i] * a, b_M = state_.X_MW[i] * b;
-  RayHit h = m.bvh->cast(a_M, b_M);
+  const MeshBvh& bvh = bvh_now(object);
+  const bool two_sided = model_->material(object).two_sided;
+  const Eigen::Vector3d a_M = X_MW(object) * a, b_M = X_MW(object) * b;
+  RayHit h = bvh.cast(a_M, b_M);
   // one-sided meshes: a back face is passed through; cast on from just beyond it
-  for (int pass = 0; pass < 8 && !m.material.two_sided && h.hit && h.normal.dot(b_M - a_M) > 0.0;
-       ++pass) {
+  for (int pass = 0; pass < 8 && !two_sided && h.hit && h.normal.dot(b_M - a_M) > 0.0; ++pass) {
     const double t0 = h.t + 1e-9;
-    h = m.bvh->cast(a_M + t0 * (b_M - a_M), b_M);
+    h = bvh.cast(a_M + t0 * (b_M - a_M), b_M);
     if (h.hit) h.t = t0 + h.t * (1.0 - t0);
   }
-  if (!h.hit || h.t >= best.t || (!m.material.two_sided && h.normal.dot(b_M - a_M) > 0.0)) return;
+  if (!h.hit || h.t >= best.t || (!two_sided && h.normal.dot(b_M - a_M) > 0.0)) return;
   best.hit = true;
   best.t = h.t;
   best.object = object;
-  best.normal = state_.X_WO[i].linear() * h.normal;
+  best.normal = X_WM(object).linear() * h.normal;
   best.shaded_normal = best.normal;
   best.triangle = h.triangle;
 }
@@ -141,7 +166,7 @@ WorldHit HapticWorld::cast(const Eigen::Vector3d& a_W, const Eigen::Vector3d& b_
   // meshes, then primitives; the nearest hit wins
   auto test = [&](int i) {
     if (!state_.enabled[static_cast<std::size_t>(i)]) return;
-    if (model_->is_mesh(i)) {
+    if (is_mesh_now(i)) {
       cast_mesh(i, a_W, b_W, best);
     } else {
       cast_primitive_object(i, a_W, b_W, best);
@@ -167,7 +192,7 @@ WorldHit HapticWorld::cast_object(int object, const Eigen::Vector3d& a_W,
   WorldHit best;
   best.t = 2.0;
   if (object < 0 || object >= object_count()) return best;
-  if (model_->is_mesh(object)) {
+  if (is_mesh_now(object)) {
     cast_mesh(object, a_W, b_W, best);
   } else {
     cast_primitive_object(object, a_W, b_W, best);
@@ -182,25 +207,25 @@ WorldHit HapticWorld::cast_object(int object, const Eigen::Vector3d& a_W,
 void HapticWorld::closest_in(int object, const Eigen::Vector3d& p_W,
                              WorldClosest& best) const noexcept {
   const auto i = static_cast<std::size_t>(object);
-  if (model_->is_mesh(object)) {
+  if (is_mesh_now(object)) {
     // meshes: Embree's point query in the mesh frame
-    const MeshObjectDef& m = model_->mesh(object);
-    const Eigen::Isometry3d& X_WM = state_.X_WO[i];
-    const Eigen::Vector3d p_M = state_.X_MW[i] * p_W;
-    const ClosestPoint c = m.bvh->closest(p_M, best.distance);
+    const MeshBvh& bvh = bvh_now(object);
+    const Eigen::Isometry3d& X_WM_ = X_WM(object);
+    const Eigen::Vector3d p_M = X_MW(object) * p_W;
+    const ClosestPoint c = bvh.closest(p_M, best.distance);
     if (!c.found || c.distance >= best.distance) return;
     // one-sided meshes: a face seen from behind is not there (the sphere proxy leaves a
     // one-sided mesh from inside); the nearest triangle decides, a farther front face
     // behind a nearer back face waits for the next query
-    if (!m.material.two_sided && c.distance > 0.0 &&
-        (p_M - c.point).dot(m.bvh->mesh().face_normal(c.triangle)) < 0.0) {
+    if (!model_->material(object).two_sided && c.distance > 0.0 &&
+        (p_M - c.point).dot(bvh.mesh().face_normal(c.triangle)) < 0.0) {
       return;
     }
     best.found = true;
     best.distance = c.distance;
-    best.point = X_WM * c.point;
+    best.point = X_WM_ * c.point;
     best.normal = c.distance > 0.0 ? Eigen::Vector3d((p_W - best.point) / c.distance)
-                                   : X_WM.linear() * m.bvh->mesh().face_normal(c.triangle);
+                                   : X_WM_.linear() * bvh.mesh().face_normal(c.triangle);
     best.object = object;
     best.triangle = c.triangle;
     return;
@@ -244,10 +269,10 @@ WorldClosest HapticWorld::closest_object(int object, const Eigen::Vector3d& p_W,
 
 bool HapticWorld::over_triangle(int object, std::uint32_t triangle,
                                 const Eigen::Vector3d& p_W) const noexcept {
-  if (!model_->is_mesh(object)) return false;
-  const TriangleMesh& mesh = model_->mesh(object).bvh->mesh();
+  if (!is_mesh_now(object)) return false;
+  const TriangleMesh& mesh = bvh_now(object).mesh();
   const auto& tri = mesh.triangles[triangle];
-  const Eigen::Vector3d p = state_.X_MW[static_cast<std::size_t>(object)] * p_W;
+  const Eigen::Vector3d p = X_MW(object) * p_W;
   const Eigen::Vector3d a = mesh.vertices[tri[0]].cast<double>();
   const Eigen::Vector3d b = mesh.vertices[tri[1]].cast<double>();
   const Eigen::Vector3d c = mesh.vertices[tri[2]].cast<double>();
@@ -260,17 +285,15 @@ bool HapticWorld::over_triangle(int object, std::uint32_t triangle,
 Eigen::Vector3d HapticWorld::shaded_normal(int object, std::uint32_t triangle,
                                            const Eigen::Vector3d& p_W,
                                            const Eigen::Vector3d& face_normal_W) const noexcept {
-  if (!model_->is_mesh(object)) return face_normal_W;
-  const MeshObjectDef& m = model_->mesh(object);
-  const TriangleMesh& mesh = m.bvh->mesh();
-  if (!m.material.force_shading || mesh.vertex_normals.empty()) return face_normal_W;
+  if (!is_mesh_now(object)) return face_normal_W;
+  const TriangleMesh& mesh = bvh_now(object).mesh();
+  if (!model_->material(object).force_shading || mesh.vertex_normals.empty()) return face_normal_W;
   // barycentric coordinates of the nearest point on the triangle
-  const auto i = static_cast<std::size_t>(object);
   const auto& tri = mesh.triangles[triangle];
   const Eigen::Vector3d a = mesh.vertices[tri[0]].cast<double>();
   const Eigen::Vector3d b = mesh.vertices[tri[1]].cast<double>();
   const Eigen::Vector3d c = mesh.vertices[tri[2]].cast<double>();
-  const Eigen::Vector3d q = closest_on_triangle(state_.X_MW[i] * p_W, a, b, c);
+  const Eigen::Vector3d q = closest_on_triangle(X_MW(object) * p_W, a, b, c);
   const Eigen::Vector3d n = (b - a).cross(c - a);
   const double area = n.squaredNorm();
   if (!(area > 0.0)) return face_normal_W;
@@ -280,7 +303,7 @@ Eigen::Vector3d HapticWorld::shaded_normal(int object, std::uint32_t triangle,
                             wb * mesh.vertex_normals[tri[1]].cast<double>() +
                             wc * mesh.vertex_normals[tri[2]].cast<double>();
   if (!(s.norm() > 0.0)) return face_normal_W;
-  Eigen::Vector3d out = state_.X_WO[i].linear() * s.normalized();
+  Eigen::Vector3d out = X_WM(object).linear() * s.normalized();
   // the proxy may touch the back of an open shell: shade on the side it touches
   if (out.dot(face_normal_W) < 0.0) out = -out;
   return out;

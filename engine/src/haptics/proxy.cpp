@@ -236,7 +236,7 @@ void proxy_step(const HapticWorld& world, const ProxyDef& def, const Eigen::Vect
       }
       // the mesh face it was on after all (the edge test's rounding): nothing to re-seat on
       // (a primitive's surface curves away from every plane: it is always re-seated on)
-      const bool on_mesh = last.object < world.model().mesh_count();
+      const bool on_mesh = world.is_mesh_now(last.object);
       if (on_mesh && down.object == last.object && down.triangle == last.triangle) break;
       const bool close = down.t * (p_WD - p_WP).norm() <= 4.0 * tol;
       s.plane_count = 0;

@@ -87,6 +87,7 @@ void Engine::add_hand(device::HapticDevice& device, std::unique_ptr<device::Kine
   auto hand = std::make_unique<Hand>();
   hand->owned = std::move(owned);
   hand->device = &device;
+  if (soft_) soft_->add_channels(hand->exchange);  // its surfaces, before the loop takes them
   hand->loop = std::make_unique<HapticLoop>(device, HapticWorld(scene_.haptic_model),
                                             std::move(def), &hand->exchange);
   // the haptic side starts from the bodies' initial poses
@@ -182,7 +183,10 @@ void Engine::physics_step() noexcept {
     for (const auto& h : hands_) h->exchange.body_poses.write(poses_);
   }
   // every hand's reaction as of its newest tick
-  if (soft_) soft_->step(hand_states_.data(), hand_states_.size());
+  if (soft_) {
+    soft_->step(hand_states_.data(), hand_states_.size());
+    for (std::size_t i = 0; i < hands_.size(); ++i) soft_->publish(hands_[i]->exchange, i);
+  }
   ++counters_.physics_steps;
   physics_t_ += def_.physics.step_s;
   steps_now_.store(counters_.physics_steps, std::memory_order_relaxed);

@@ -139,6 +139,13 @@ ReplayResult replay_hands(const SceneModel& scene, const std::vector<const Recor
                                 " recorded hands for a scene of " +
                                 std::to_string(def.more_hands.size() + 1));
   }
+  // soft bodies step on the physics thread and their surfaces reach each tick when they
+  // come; the recording holds neither (docs/soft.md, Feeling it, limits)
+  if (!scene.soft.empty()) {
+    throw std::invalid_argument("replay: the scene has soft bodies (" + scene.soft.front()->name +
+                                "), whose steps a recording does not hold yet: it cannot be "
+                                "replayed bit for bit");
+  }
   const RecordingHeader& head = recs.front()->header;
   def.haptic.rate_hz = head.haptic_rate_hz;
   def.physics.step_s = head.physics_step_s;

@@ -192,13 +192,15 @@ bool SoftBody::solve_factorized() noexcept {
       held_ = held;
       solver_.set_constrained(fem_.pattern(), held_);
     }
-    return solver_.solve(a_, rhs_, nullptr, v_next_);
+    last_step_factorized_ = solver_.solve(a_, rhs_, nullptr, v_next_);
+    return last_step_factorized_;
   } catch (...) {
     return false;  // out of memory: the step fails, the body is frozen
   }
 }
 
 bool SoftBody::solve_step(double h) noexcept {
+  last_step_factorized_ = false;
   if (def_.solver == SoftSolver::pcg) {
     refresh_preconditioner(h);
     // the start of the iteration: the velocity extrapolated from the last two steps
@@ -221,6 +223,21 @@ bool SoftBody::solve_step(double h) noexcept {
   // (the factorization holds its nodes in contact whole and changes A and b in their rows:
   // the contacts are kept as they were)
   return solve_factorized();
+}
+
+bool SoftBody::solve_step_system(const Eigen::VectorXd& b, Eigen::VectorXd& u) noexcept {
+  if (frozen_ || steps_ == 0 || b.size() != fem_.dofs() || !b.allFinite()) return false;
+  if (u.size() != b.size()) u = Eigen::VectorXd::Zero(b.size());
+  if (def_.solver == SoftSolver::pcg) {
+    const PcgResult r = pcg_.solve(a_, b, u, def_.pcg);
+    if (r.converged) return true;
+  }
+  if (!last_step_factorized_) return false;
+  try {
+    return solver_.resolve(b, u);  // the factorization of this very matrix
+  } catch (...) {
+    return false;
+  }
 }
 
 void SoftBody::step(double dt_s) noexcept {
@@ -258,6 +275,7 @@ void SoftBody::step(double dt_s) noexcept {
   v_ = v_next_;
   contacts_.project(x_, v_, mass, h, fixed_);
   ++steps_;
+  last_step_s_ = h;
   if (!x_.allFinite() || !v_.allFinite()) return fault(SoftFault::non_finite, x0);
   double fastest = 0.0;
   for (Eigen::Index i = 0; i < v_.size(); i += 3)

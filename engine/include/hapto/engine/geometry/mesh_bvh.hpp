@@ -2,11 +2,15 @@
 //
 // Built once from a TriangleMesh (the mesh is copied into Embree's buffers); queries are
 // const, thread-safe, allocation-free and never throw. Embree works in single
-// precision; callers keep their own tolerances relative to the mesh scale.
+// precision; callers keep their own tolerances relative to the mesh scale. A deformable
+// BVH (a soft body's surface) keeps its triangles and takes new vertices by refit():
+// Embree's refit keeps the tree and recomputes its boxes (not while another thread
+// queries it: docs/soft.md, Feeling it, triple-buffers them).
 #pragma once
 
 #include <cstdint>
 #include <memory>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -29,10 +33,14 @@ struct ClosestPoint {
   Eigen::Vector3d point = Eigen::Vector3d::Zero();
 };
 
+struct MeshBvhDef {
+  bool deformable = false;  // built for refit() (a dynamic scene, refit build quality)
+};
+
 class MeshBvh {
  public:
   // throws std::runtime_error when Embree cannot be initialised or the mesh is empty
-  explicit MeshBvh(const TriangleMesh& mesh);
+  explicit MeshBvh(const TriangleMesh& mesh, MeshBvhDef def = {});
   ~MeshBvh();
   MeshBvh(const MeshBvh&) = delete;
   MeshBvh& operator=(const MeshBvh&) = delete;
@@ -41,6 +49,13 @@ class MeshBvh {
   RayHit cast(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const noexcept;
   // closest point on the mesh within max_distance of p
   ClosestPoint closest(const Eigen::Vector3d& p, double max_distance) const noexcept;
+
+  // a deformable BVH's vertices moved (as many as the mesh's, finite; their vertex normals
+  // are recomputed when the mesh had some): false, and nothing changed, otherwise
+  bool refit(const std::vector<Eigen::Vector3d>& vertices);
+  bool deformable() const noexcept { return def_.deformable; }
+  // the vertices' bounding-box diagonal now [m]
+  double diagonal_m() const noexcept { return diagonal_m_; }
 
   const TriangleMesh& mesh() const noexcept { return mesh_; }
   double build_ms() const noexcept { return build_ms_; }
@@ -52,6 +67,8 @@ class MeshBvh {
   struct Impl;
   std::unique_ptr<Impl> impl_;
   TriangleMesh mesh_;
+  MeshBvhDef def_;
+  double diagonal_m_ = 0.0;
   double build_ms_ = 0.0;
   std::size_t memory_bytes_ = 0;
 };

@@ -8,11 +8,14 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
+#include <vector>
 
 #include <Eigen/Core>
 
 #include "hapto/core/triple_buffer.hpp"
 #include "hapto/engine/haptics/body_exchange.hpp"
+#include "hapto/engine/haptics/soft_exchange.hpp"
 
 namespace hapto::engine {
 
@@ -28,11 +31,16 @@ struct HapticState {
   Eigen::Vector3d tool_W = Eigen::Vector3d::Zero();
   Eigen::Vector3d tool_v_W = Eigen::Vector3d::Zero();  // [m/s]
   Eigen::Vector3d proxy_W = Eigen::Vector3d::Zero();
+  double proxy_radius_m = 0.0;                        // 0: a point proxy
   Eigen::Vector3d force_W = Eigen::Vector3d::Zero();  // on the hand [N]
   Eigen::Vector3d tau = Eigen::Vector3d::Zero();      // commanded joint torques [N m]
   double gripper_angle = 0.0;                         // [rad]
   double gripper_tau = 0.0;                           // commanded gripper torque [N m]
   bool in_contact = false;
+  int contact_object = -1;                                    // the object touched (-1: none)
+  Eigen::Vector3d contact_point_W = Eigen::Vector3d::Zero();  // on its surface [m]
+  std::uint32_t contact_triangle = 0;                         // a mesh's triangle there
+  std::uint64_t soft_step = 0;  // the soft surface's step the contact used (0: none, rest)
   bool force_enabled = false;
   int grasped_body = -1;            // body held by the gripper (-1: none)
   std::uint64_t poses_step = 0;     // physics step of the body poses this tick used
@@ -52,6 +60,9 @@ struct HapticExchange {
   // from the haptic thread, every tick
   TripleBuffer<HapticState> state;           // to the physics/graphics thread and traces
   TripleBuffer<BodyImpulses> body_impulses;  // running impulse sums, to the physics thread
+  // the physics thread, after each soft step: one per soft body (set up before the loop
+  // is made, never resized while it runs)
+  std::vector<std::unique_ptr<SoftSurfaceChannel>> soft;
 };
 
 }  // namespace hapto::engine

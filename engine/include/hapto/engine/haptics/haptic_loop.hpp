@@ -30,6 +30,7 @@
 #include "hapto/engine/haptics/haptic_bodies.hpp"
 #include "hapto/engine/haptics/haptic_effects.hpp"
 #include "hapto/engine/haptics/haptic_exchange.hpp"
+#include "hapto/engine/haptics/haptic_soft.hpp"
 #include "hapto/engine/haptics/haptic_world.hpp"
 #include "hapto/engine/haptics/passivity_control.hpp"
 #include "hapto/engine/haptics/proxy.hpp"
@@ -74,6 +75,10 @@ struct HapticLoopDef {
   // dynamic bodies felt at the haptic rate, and grasping them with the gripper
   std::vector<HapticBodyLink> bodies;
   GraspDef grasp;
+  // soft bodies: the contact force through the tissue's local model between its steps
+  // (haptic_soft.hpp); false: the proxy's force on the last step's surface alone (for
+  // comparisons: it jumps at every soft step)
+  bool soft_local_model = true;
 };
 
 struct LoopCounters {
@@ -231,6 +236,7 @@ class HapticLoop {
   std::unique_ptr<HapticExchange> owned_exchange_;  // when none was given
   HapticExchange& exchange_;
   HapticBodies bodies_;
+  HapticSoft soft_;  // the soft bodies' deformed surfaces (the exchange's channels)
   HapticLoopDef def_;
   PassivityController pc_;
   double period_s_;

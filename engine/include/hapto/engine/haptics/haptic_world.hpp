@@ -46,6 +46,9 @@ struct HapticWorldState {
   std::vector<char> enabled;            // felt by cast() and closest()
   std::vector<char> movable;            // set_movable() or set_pose() was called
   std::vector<char> culled;             // found through the broadphase (static, boxed)
+  // per object: the deformed surface that stands for it now (a soft body's, world frame;
+  // not owned), nullptr for the model's own
+  std::vector<const MeshBvh*> deformed;
   // tested by every query (planes, moving objects), in index order; its capacity (every
   // object) survives copies, so set_movable() on a copy never allocates
   struct IndexList {
@@ -107,6 +110,19 @@ class HapticWorld {
            state_.movable[static_cast<std::size_t>(object)];
   }
   bool broadphase_active() const noexcept { return model_->broadphase() != nullptr; }
+  // a soft body's surface now (world frame, owned elsewhere and left alone while this
+  // world uses it), standing for the object in every query; nullptr: the model's again.
+  // The object is tested by every query from then on (set_movable)
+  void set_deformed(int object, const MeshBvh* surface_W) noexcept;
+  const MeshBvh* deformed(int object) const noexcept {
+    return object >= 0 && object < object_count()
+               ? state_.deformed[static_cast<std::size_t>(object)]
+               : nullptr;
+  }
+  // a mesh now: the model's meshes, and any object with a deformed surface
+  bool is_mesh_now(int object) const noexcept {
+    return model_->is_mesh(object) || deformed(object) != nullptr;
+  }
   // a disabled object is not met by cast() or closest() (e.g. a body held in the hand)
   void set_enabled(int object, bool enabled) noexcept;
   bool enabled(int object) const noexcept {
@@ -129,6 +145,10 @@ class HapticWorld {
   void cast_primitive_object(int object, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
                              WorldHit& best) const noexcept;
   void closest_in(int object, const Eigen::Vector3d& p_W, WorldClosest& best) const noexcept;
+  // a mesh object's BVH now, and its mesh frame M (identity for a deformed surface)
+  const MeshBvh& bvh_now(int object) const noexcept;
+  const Eigen::Isometry3d& X_WM(int object) const noexcept;
+  const Eigen::Isometry3d& X_MW(int object) const noexcept;
   // the objects a query over the box [lo, hi] must test, in index order; false: all of them
   bool candidates(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, int* out,
                   int& count) const noexcept;

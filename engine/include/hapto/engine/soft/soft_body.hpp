@@ -85,6 +85,13 @@ class SoftBody {
 
   void step(double dt_s) noexcept;
 
+  // the last step's own system, for the haptic coupling (docs/soft.md, Feeling it): solves
+  // A u = b with the matrix and solver that step used (the fixed rows held at 0), u
+  // warm-starting it. A unit load pattern w moves the nodes by h^2 A^-1 w over the next
+  // step. False before the first step, on a frozen body, or when the solve fails.
+  bool solve_step_system(const Eigen::VectorXd& b, Eigen::VectorXd& u) noexcept;
+  double last_step_s() const noexcept { return last_step_s_; }  // its h [s]
+
   const Eigen::VectorXd& positions() const noexcept { return x_; }  // x, y, z per node
   const Eigen::VectorXd& velocities() const noexcept { return v_; }
   Eigen::Vector3d position(std::size_t node) const noexcept {
@@ -129,11 +136,13 @@ class SoftBody {
   ConstrainedSolver solver_;
   ConstrainedPcg pcg_;
   bool factorization_analysed_ = false;
+  bool last_step_factorized_ = false;  // the last step's matrix is factorized in solver_
   std::vector<bool> fixed_;
   double energy_limit_ = 0.0;
   bool frozen_ = false;
   std::uint64_t faults_ = 0, steps_ = 0;
   SoftFault last_fault_ = SoftFault::none;
+  double last_step_s_ = 0.0;
   double last_step_ms_ = 0.0, last_assembly_ms_ = 0.0, last_solve_ms_ = 0.0;
   int last_pcg_iterations_ = 0;
   std::uint64_t pcg_fallbacks_ = 0;
