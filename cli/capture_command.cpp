@@ -11,6 +11,7 @@
 #include "cli/args.hpp"
 #include "cli/json.hpp"
 #include "cli/report_files.hpp"
+#include "cli/run_command.hpp"
 #include "hapto/core/yaml_reader.hpp"
 #include "hapto/device/kinematic_device.hpp"
 #include "hapto/engine/runtime/engine.hpp"
@@ -156,17 +157,7 @@ int run_capture_command(const std::vector<std::string>& argv) {
             static_cast<long long>(engine.physics() ? engine.physics()->bodies().size() : 0));
     j.value("max_body_travel_m", body_travel_m);
     // every device, each drawn as a tool in the frames (the first's keys are above)
-    j.begin_array("devices");
-    for (std::size_t i = 0; i < engine.hand_count(); ++i) {
-      const engine::HapticLoop& hand = engine.haptic(i);
-      j.begin_object();
-      j.value("name", device_names[i]);
-      j.value("ticks", static_cast<long long>(hand.counters().ticks));
-      j.value("max_force_n", hand.max_force_n());
-      j.value("device_faults", static_cast<long long>(hand.counters().device_faults));
-      j.end_object();
-    }
-    j.end_array();
+    write_devices_json(j, engine, device_names);
     j.end_object();
     std::cout << j.str() << "\n";
   } else {

@@ -151,6 +151,23 @@ std::unique_ptr<device::HapticDevice> open_run_device(const engine::SceneModel& 
 
 }  // namespace
 
+void write_devices_json(Json& j, const engine::Engine& engine,
+                        const std::vector<std::string>& device_names) {
+  j.begin_array("devices");
+  for (std::size_t i = 0; i < engine.hand_count(); ++i) {
+    const engine::HapticLoop& hand = engine.haptic(i);
+    j.begin_object();
+    j.value("name", device_names[i]);
+    j.value("ticks", static_cast<long long>(hand.counters().ticks));
+    j.value("max_force_n", hand.max_force_n());
+    j.value("missed_deadlines", static_cast<long long>(hand.counters().missed_deadlines));
+    j.value("watchdog_events", static_cast<long long>(hand.counters().watchdog_events));
+    j.value("device_faults", static_cast<long long>(hand.counters().device_faults));
+    j.end_object();
+  }
+  j.end_array();
+}
+
 SceneChoice choose_scene_and_device(const Args& args) {
   SceneChoice c;
   c.have_scene = !args.positional().empty();
@@ -345,19 +362,7 @@ int run_run_command(const std::vector<std::string>& argv) {
     soft_max_m = std::max(soft_max_m, soft->max_displacement_m(i));
   j.value("soft_max_displacement_m", soft_max_m);
   // every device (the keys above are the first's)
-  j.begin_array("devices");
-  for (std::size_t i = 0; i < engine.hand_count(); ++i) {
-    const engine::HapticLoop& hand = engine.haptic(i);
-    j.begin_object();
-    j.value("name", device_names[i]);
-    j.value("ticks", static_cast<long long>(hand.counters().ticks));
-    j.value("max_force_n", hand.max_force_n());
-    j.value("missed_deadlines", static_cast<long long>(hand.counters().missed_deadlines));
-    j.value("watchdog_events", static_cast<long long>(hand.counters().watchdog_events));
-    j.value("device_faults", static_cast<long long>(hand.counters().device_faults));
-    j.end_object();
-  }
-  j.end_array();
+  write_devices_json(j, engine, device_names);
   j.value("renderer", frames.renderer_name());
   if (frames.error()) j.value("frames_error", *frames.error());
   if (engine.recorder()) {

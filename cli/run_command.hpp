@@ -5,7 +5,9 @@
 #include <vector>
 
 #include "cli/args.hpp"
+#include "cli/json.hpp"
 #include "hapto/device/device_spec.hpp"
+#include "hapto/engine/runtime/engine.hpp"
 #include "hapto/engine/scene/scene_model.hpp"
 
 namespace hapto::cli {
@@ -27,5 +29,9 @@ struct SceneChoice {
   device::DeviceSpec device_spec;
 };
 SceneChoice choose_scene_and_device(const Args& args);
+
+// the summary's `devices` array: each hand's name, ticks, largest force and counters
+void write_devices_json(Json& j, const engine::Engine& engine,
+                        const std::vector<std::string>& device_names);
 
 }  // namespace hapto::cli

@@ -83,7 +83,9 @@ else
   # report's awkward paths (290 s; the other Outputs.* write the same files), every device
   # model (90 s; the other DeviceSafety.*), the wall scene's passivity bench (87 s; the
   # loop passivity test), the Hertz indentations (65 s; the FEM's beam, patch and body
-  # tests) and the assembly example (42 s; the other examples)
+  # tests) and the assembly example (42 s; the other examples); and the soft-haptics hold
+  # at four depths and the slide compared with the plain coupling (8 s each in the normal
+  # pass; the dented-surface and fingertip-slide tests run the same coupling here)
   ctest --output-on-failure -j"$jobs" \
-        -E "Outputs\\.EveryReport|DeviceSafety\\.EveryAcceptedDeviceModel|PassivityScene\\.WallScene|SoftHertz|Example\\.Assembly|View\\.ThePointer|View\\.ATake|install_|HapticTick|AllocateNothing|Experiment|GravityCompensation|EnergyBalance|MainJob|Robustness|AssimpTestModels|Million|RealTime|ThreadKeeps|GraspedBodyEnergy|PassivityDevice\\.DeltaAxes|SerialLink|HaptoRunDrives|Cli\\.Capture|CapturePhysics|Cli\\.Eval"
+        -E "Outputs\\.EveryReport|DeviceSafety\\.EveryAcceptedDeviceModel|PassivityScene\\.WallScene|SoftHertz|SoftHaptics\\.HeldAtADepth|SoftHaptics\\.ASlowSlide|Example\\.Assembly|View\\.ThePointer|View\\.ATake|install_|HapticTick|AllocateNothing|Experiment|GravityCompensation|EnergyBalance|MainJob|Robustness|AssimpTestModels|Million|RealTime|ThreadKeeps|GraspedBodyEnergy|PassivityDevice\\.DeltaAxes|SerialLink|HaptoRunDrives|Cli\\.Capture|CapturePhysics|Cli\\.Eval"
 fi
