@@ -77,8 +77,9 @@ else
   # here; shorter dual-rate and passivity tests run the same code), the 315-frame capture
   # of the peg scene (the shorter capture tests run the same path), the install tests
   # (an instrumented install cannot link an uninstrumented consumer), and the live view in
-  # a real window (a real-time run driven through Xvfb; X11's and GLFW's process-lifetime
-  # allocations have no leak suppressions yet: the refusal without a display does run).
+  # a real window (a real-time run driven through Xvfb, one or two devices; X11's and
+  # GLFW's process-lifetime allocations have no leak suppressions yet, and the two-device
+  # view ran its haptic loops at 15 Hz here: the refusal without a display does run).
   # And five that are 20-40x slower here and whose code shorter tests run under ASan: every
   # report's awkward paths (290 s; the other Outputs.* write the same files), every device
   # model (90 s; the other DeviceSafety.*), the wall scene's passivity bench (87 s; the
@@ -87,5 +88,5 @@ else
   # at four depths and the slide compared with the plain coupling (8 s each in the normal
   # pass; the dented-surface and fingertip-slide tests run the same coupling here)
   ctest --output-on-failure -j"$jobs" \
-        -E "Outputs\\.EveryReport|DeviceSafety\\.EveryAcceptedDeviceModel|PassivityScene\\.WallScene|SoftHertz|SoftHaptics\\.HeldAtADepth|SoftHaptics\\.ASlowSlide|Example\\.Assembly|View\\.ThePointer|View\\.ATake|install_|HapticTick|AllocateNothing|Experiment|GravityCompensation|EnergyBalance|MainJob|Robustness|AssimpTestModels|Million|RealTime|ThreadKeeps|GraspedBodyEnergy|PassivityDevice\\.DeltaAxes|SerialLink|HaptoRunDrives|Cli\\.Capture|CapturePhysics|Cli\\.Eval"
+        -E "Outputs\\.EveryReport|DeviceSafety\\.EveryAcceptedDeviceModel|PassivityScene\\.WallScene|SoftHertz|SoftHaptics\\.HeldAtADepth|SoftHaptics\\.ASlowSlide|Example\\.Assembly|View\\.ThePointer|View\\.ATake|View\\.BothDevices|install_|HapticTick|AllocateNothing|Experiment|GravityCompensation|EnergyBalance|MainJob|Robustness|AssimpTestModels|Million|RealTime|ThreadKeeps|GraspedBodyEnergy|PassivityDevice\\.DeltaAxes|SerialLink|HaptoRunDrives|Cli\\.Capture|CapturePhysics|Cli\\.Eval"
 fi
