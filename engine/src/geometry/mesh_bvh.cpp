@@ -11,6 +11,7 @@
 #include <string>
 
 #include <embree3/rtcore.h>
+#include <Eigen/Geometry>
 
 namespace hapto::engine {
 
@@ -234,6 +235,19 @@ Eigen::Vector3d closest_on_triangle(const Eigen::Vector3d& p, const Eigen::Vecto
   }
   const double denom = 1.0 / (va + vb + vc);
   return a + ab * (vb * denom) + ac * (vc * denom);
+}
+
+bool closest_barycentric(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
+                         const Eigen::Vector3d& b, const Eigen::Vector3d& c,
+                         Eigen::Vector3d& w) noexcept {
+  const Eigen::Vector3d q = closest_on_triangle(p, a, b, c);
+  const Eigen::Vector3d n = (b - a).cross(c - a);
+  const double area = n.squaredNorm();
+  if (!(area > 0.0)) return false;
+  const double wb = (q - a).cross(c - a).dot(n) / area;
+  const double wc = (b - a).cross(q - a).dot(n) / area;
+  w = Eigen::Vector3d(1.0 - wb - wc, wb, wc);
+  return true;
 }
 
 }  // namespace hapto::engine

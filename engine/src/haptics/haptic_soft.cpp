@@ -16,13 +16,9 @@ Eigen::Vector3d barycentric_on(const TriangleMesh& mesh, std::uint32_t t,
   const Eigen::Vector3d a = mesh.vertices[tri[0]].cast<double>();
   const Eigen::Vector3d b = mesh.vertices[tri[1]].cast<double>();
   const Eigen::Vector3d c = mesh.vertices[tri[2]].cast<double>();
-  const Eigen::Vector3d q = closest_on_triangle(p, a, b, c);
-  const Eigen::Vector3d n = (b - a).cross(c - a);
-  const double area = n.squaredNorm();
-  if (!(area > 0.0)) return Eigen::Vector3d(1.0, 0.0, 0.0);
-  const double wb = (q - a).cross(c - a).dot(n) / area;
-  const double wc = (b - a).cross(q - a).dot(n) / area;
-  return Eigen::Vector3d(1.0 - wb - wc, wb, wc);
+  Eigen::Vector3d w(1.0, 0.0, 0.0);  // (a degenerate triangle: its first vertex)
+  closest_barycentric(p, a, b, c, w);
+  return w;
 }
 
 Eigen::Vector3d point_at(const TriangleMesh& mesh, std::uint32_t t,

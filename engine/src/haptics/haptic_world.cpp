@@ -293,15 +293,11 @@ Eigen::Vector3d HapticWorld::shaded_normal(int object, std::uint32_t triangle,
   const Eigen::Vector3d a = mesh.vertices[tri[0]].cast<double>();
   const Eigen::Vector3d b = mesh.vertices[tri[1]].cast<double>();
   const Eigen::Vector3d c = mesh.vertices[tri[2]].cast<double>();
-  const Eigen::Vector3d q = closest_on_triangle(X_MW(object) * p_W, a, b, c);
-  const Eigen::Vector3d n = (b - a).cross(c - a);
-  const double area = n.squaredNorm();
-  if (!(area > 0.0)) return face_normal_W;
-  const double wb = (q - a).cross(c - a).dot(n) / area;
-  const double wc = (b - a).cross(q - a).dot(n) / area;
-  const Eigen::Vector3d s = (1.0 - wb - wc) * mesh.vertex_normals[tri[0]].cast<double>() +
-                            wb * mesh.vertex_normals[tri[1]].cast<double>() +
-                            wc * mesh.vertex_normals[tri[2]].cast<double>();
+  Eigen::Vector3d w;
+  if (!closest_barycentric(X_MW(object) * p_W, a, b, c, w)) return face_normal_W;
+  const Eigen::Vector3d s = w[0] * mesh.vertex_normals[tri[0]].cast<double>() +
+                            w[1] * mesh.vertex_normals[tri[1]].cast<double>() +
+                            w[2] * mesh.vertex_normals[tri[2]].cast<double>();
   if (!(s.norm() > 0.0)) return face_normal_W;
   Eigen::Vector3d out = X_WM(object).linear() * s.normalized();
   // the proxy may touch the back of an open shell: shade on the side it touches

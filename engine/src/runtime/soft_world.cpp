@@ -140,12 +140,8 @@ void SoftWorld::locate_point(const Body& b, const Eigen::Vector3d& p_W, std::uin
   if (triangle >= m.surface.triangles.size()) return;
   const auto& tri = m.surface.triangles[triangle];
   const Eigen::Vector3d a = b.surface[tri[0]], p1 = b.surface[tri[1]], c = b.surface[tri[2]];
-  const Eigen::Vector3d q = closest_on_triangle(p_W, a, p1, c);
-  const Eigen::Vector3d n = (p1 - a).cross(c - a);
-  const double area = n.squaredNorm();
-  if (!(area > 0.0)) return;
-  const double wb = (q - a).cross(c - a).dot(n) / area, wc = (p1 - a).cross(q - a).dot(n) / area;
-  const double beta[3] = {1.0 - wb - wc, wb, wc};
+  Eigen::Vector3d beta;
+  if (!closest_barycentric(p_W, a, p1, c, beta)) return;
   const int per = m.mesh.nodes_per_element();
   for (int v = 0; v < 3; ++v) {
     const std::uint32_t vertex = tri[static_cast<std::size_t>(v)];

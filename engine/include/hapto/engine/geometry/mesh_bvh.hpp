@@ -76,5 +76,10 @@ class MeshBvh {
 // closest point to p on triangle abc (Ericson, Real-Time Collision Detection 5.1.5)
 Eigen::Vector3d closest_on_triangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
                                     const Eigen::Vector3d& b, const Eigen::Vector3d& c) noexcept;
+// the barycentric coordinates (of a, b, c) of that closest point; false, w untouched, for a
+// triangle of zero area
+bool closest_barycentric(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
+                         const Eigen::Vector3d& b, const Eigen::Vector3d& c,
+                         Eigen::Vector3d& w) noexcept;
 
 }  // namespace hapto::engine
