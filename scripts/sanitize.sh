@@ -86,7 +86,9 @@ else
   # loop passivity test), the Hertz indentations (65 s; the FEM's beam, patch and body
   # tests) and the assembly example (42 s; the other examples); and the soft-haptics hold
   # at four depths and the slide compared with the plain coupling (8 s each in the normal
-  # pass; the dented-surface and fingertip-slide tests run the same coupling here)
+  # pass; the dented-surface and fingertip-slide tests run the same coupling here), and the
+  # soft stability sweeps (15-30 s each in the normal pass, 4.5 s of delta and FEM a run;
+  # the soft-haptics tests run the same loop and coupling here)
   ctest --output-on-failure -j"$jobs" \
-        -E "Outputs\\.EveryReport|DeviceSafety\\.EveryAcceptedDeviceModel|PassivityScene\\.WallScene|SoftHertz|SoftHaptics\\.HeldAtADepth|SoftHaptics\\.ASlowSlide|Example\\.Assembly|View\\.ThePointer|View\\.ATake|View\\.BothDevices|install_|HapticTick|AllocateNothing|Experiment|GravityCompensation|EnergyBalance|MainJob|Robustness|AssimpTestModels|Million|RealTime|ThreadKeeps|GraspedBodyEnergy|PassivityDevice\\.DeltaAxes|SerialLink|HaptoRunDrives|Cli\\.Capture|CapturePhysics|Cli\\.Eval"
+        -E "Outputs\\.EveryReport|DeviceSafety\\.EveryAcceptedDeviceModel|PassivityScene\\.WallScene|SoftHertz|SoftHaptics\\.HeldAtADepth|SoftHaptics\\.ASlowSlide|SoftStability|Example\\.Assembly|View\\.ThePointer|View\\.ATake|View\\.BothDevices|install_|HapticTick|AllocateNothing|Experiment|GravityCompensation|EnergyBalance|MainJob|Robustness|AssimpTestModels|Million|RealTime|ThreadKeeps|GraspedBodyEnergy|PassivityDevice\\.DeltaAxes|SerialLink|HaptoRunDrives|Cli\\.Capture|CapturePhysics|Cli\\.Eval"
 fi

@@ -50,3 +50,6 @@ hapto_test(soft_runtime_tests hapto::engine soft_runtime_test.cpp)
 
 # feeling soft bodies at 1 kHz: the deformed surface, static agreement, continuity
 hapto_test(soft_haptics_tests hapto::engine soft_haptics_test.cpp)
+
+# the coupled hand, delta and tissue from 1 kPa to 1 MPa against the delta's exact boundary
+hapto_test(soft_stability_tests hapto::engine soft_stability_test.cpp)
