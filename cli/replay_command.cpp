@@ -21,6 +21,7 @@ int run_replay_command(const std::vector<std::string>& argv) {
         "engine in virtual time and compares every command with the recorded one, bit for\n"
         "bit. A run of several devices recorded one file per hand (FILE, FILE's name with\n"
         ".hand1, .hand2... before its extension): all hands replay together from FILE.\n"
+        "Soft bodies step in the recorded order and each tick feels the surface it felt.\n"
         "Exit status 0 when all match, 1 when any differs or there was nothing to\n"
         "compare (a recording without ticks).");
     return 0;
@@ -58,6 +59,7 @@ int run_replay_command(const std::vector<std::string>& argv) {
   j.value("device", rec.header.device);
   j.value("ticks", static_cast<long long>(r.ticks));
   j.value("physics_steps", static_cast<long long>(r.steps));
+  j.value("soft_steps", static_cast<long long>(r.soft_steps));
   j.value("mismatches", static_cast<long long>(r.mismatches));
   j.value("first_mismatch_tick", static_cast<long long>(r.first_mismatch));
   j.value("max_torque_difference_nm", r.max_torque_difference);
@@ -89,7 +91,10 @@ int run_replay_command(const std::vector<std::string>& argv) {
   } else {
     std::cout << "hapto replay: " << r.ticks << " ticks"
               << (hands.size() > 1 ? " of " + std::to_string(hands.size()) + " hands" : "") << ", "
-              << r.steps << " physics steps: "
+              << r.steps << " physics steps"
+              << (r.soft_steps > 0 ? " (" + std::to_string(r.soft_steps) + " with soft bodies)"
+                                   : std::string())
+              << ": "
               << (!compared ? "no ticks in the recording: nothing was compared"
                   : r.mismatches == 0
                       ? "every command identical, bit for bit"

@@ -147,19 +147,33 @@ py::dict read(py::handle path_arg) {
   py::list step_fields;
   step_fields.append(py::make_tuple("step", "u8"));
   step_fields.append(py::make_tuple("impulses_tick", "u8"));
+  step_fields.append(py::make_tuple("state_tick", "u8"));
   const std::size_t ns = r.steps.size();
   py::array steps = np.attr("zeros")(ns, np.attr("dtype")(step_fields));
   fill<std::uint64_t>(steps, {"step"}, ns, [&](std::size_t i) { return r.steps[i].step; });
   fill<std::uint64_t>(steps, {"impulses_tick"}, ns,
                       [&](std::size_t i) { return r.steps[i].impulses_tick; });
+  fill<std::uint64_t>(steps, {"state_tick"}, ns,
+                      [&](std::size_t i) { return r.steps[i].state_tick; });
+
+  py::list surface_fields;
+  surface_fields.append(py::make_tuple("tick", "u8"));
+  surface_fields.append(py::make_tuple("channel", "u4"));
+  surface_fields.append(py::make_tuple("step", "u8"));
+  const std::size_t nf = r.surfaces.size();
+  py::array surfaces = np.attr("zeros")(nf, np.attr("dtype")(surface_fields));
+  fill<std::uint64_t>(surfaces, {"tick"}, nf, [&](std::size_t i) { return r.surfaces[i].tick; });
+  fill<std::uint32_t>(surfaces, {"channel"}, nf,
+                      [&](std::size_t i) { return r.surfaces[i].channel; });
+  fill<std::uint64_t>(surfaces, {"step"}, nf, [&](std::size_t i) { return r.surfaces[i].step; });
 
   using namespace pybind11::literals;
-  return py::dict("scene"_a = r.header.scene, "device"_a = r.header.device,
-                  "haptic_rate_hz"_a = r.header.haptic_rate_hz,
-                  "physics_step_s"_a = r.header.physics_step_s, "physics"_a = r.header.physics,
-                  "hand"_a = r.header.hand, "hands"_a = r.header.hands,
-                  "run_id"_a = r.header.run_id, "truncated"_a = r.truncated, "ticks"_a = ticks,
-                  "steps"_a = steps);
+  return py::dict(
+      "scene"_a = r.header.scene, "device"_a = r.header.device,
+      "haptic_rate_hz"_a = r.header.haptic_rate_hz, "physics_step_s"_a = r.header.physics_step_s,
+      "physics"_a = r.header.physics, "hand"_a = r.header.hand, "hands"_a = r.header.hands,
+      "run_id"_a = r.header.run_id, "version"_a = r.header.version, "truncated"_a = r.truncated,
+      "ticks"_a = ticks, "steps"_a = steps, "surfaces"_a = surfaces);
 }
 
 }  // namespace

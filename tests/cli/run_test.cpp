@@ -413,6 +413,38 @@ TEST(MainJob, TwoDevicesRecordOneFilePerHandAndReplayBitForBit) {
   fs::remove_all(out);
 }
 
+// a soft scene (scenes/soft_block.yaml: the scripted hand presses a soft block) recorded by
+// `hapto run --record FILE`, in virtual time and in real time (the haptic and physics
+// threads on the clock), replays bit for bit: `hapto replay FILE` exit 0, every tick
+// compared, the soft steps replayed
+TEST(MainJob, ASoftSceneRecordingReplaysBitForBit) {
+  const fs::path out = fs::temp_directory_path() / "hapto_run_soft_record";
+  fs::remove_all(out);
+  fs::create_directories(out);
+  const std::string scene = std::string(HAPTO_SOURCE_DIR) + "/scenes/soft_block.yaml";
+  for (const bool realtime : {false, true}) {
+    const std::string rec = (out / (realtime ? "rt.haptorec" : "v.haptorec")).string();
+    const Result r = run("run " + scene + (realtime ? " --realtime" : "") +
+                         " --duration 1.8 --no-frames --force --out " +
+                         (out / (realtime ? "r" : "v")).string() + " --record " + rec);
+    ASSERT_EQ(r.status, 0) << r.out;
+    const Result p = run("replay " + rec + " --json");
+    ASSERT_EQ(p.status, 0) << p.out;
+    const nlohmann::json j = nlohmann::json::parse(p.out.substr(0, p.out.find('\n')));
+    EXPECT_EQ(j.at("bit_for_bit"), true) << p.out;
+    EXPECT_EQ(j.at("mismatches"), 0) << p.out;
+    EXPECT_EQ(j.at("uncompared_ticks"), 0) << p.out;
+    // (a real-time run's counts are the loaded machine's: the run ends on the clock)
+    EXPECT_GT(j.at("ticks").get<long long>(), realtime ? 100 : 1799) << p.out;
+    EXPECT_GT(j.at("soft_steps").get<long long>(), realtime ? 0 : 1700) << p.out;
+    const Result text = run("replay " + rec);
+    EXPECT_NE(text.out.find("with soft bodies): every command identical, bit for bit"),
+              std::string::npos)
+        << text.out;
+  }
+  fs::remove_all(out);
+}
+
 // a real-time run of two devices stopped by SIGINT once both hands' files are under way:
 // exit 0, both files in place, each hand's force faded out (its last tick in the stop
 // ramp, zero torque), and the pair replays bit for bit

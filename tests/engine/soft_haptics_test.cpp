@@ -13,18 +13,33 @@
 // - continuity: in a slow slide, the largest tick-to-tick force change at a soft step
 //   boundary is at most 1.5 times the median change between boundaries, where the plain
 //   coupling (no local model) jumps at every step.
+// - a recording of the scene's scripted hand pressing the block replays bit for bit, from
+//   virtual time and from a real-time run (the haptic and physics threads on the clock):
+//   every command identical, while the run did press (> 0.3 N) and dent (> 1 mm) the body;
+//   handing a tick its surface one tick early, or a soft step an earlier hand state, does
+//   change the commands; a corrupt soft record is a located error and a cut file replays
+//   what it holds.
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <filesystem>
 #include <functional>
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
 
+#include "hapto/core/errors.hpp"
 #include "hapto/core/input_files.hpp"
+#include "hapto/device/kinematic_device.hpp"
+#include "hapto/engine/haptics/recording.hpp"
 #include "hapto/engine/runtime/engine.hpp"
 #include "hapto/engine/runtime/replay.hpp"
+#include "hapto/engine/scene/scene_device.hpp"
 #include "path_device.hpp"
+#include "tests/wait_until.hpp"
 
 namespace hapto::engine {
 namespace {
@@ -233,19 +248,292 @@ TEST(SoftHaptics, AFingertipSphereKeepsTheDentedSurfaceWhileSliding) {
   EXPECT_GE(sphere.at_steps.size(), 449u);
 }
 
-// a recording does not hold the soft steps yet: replaying one is refused, naming the body,
-// rather than reported as mismatches
-TEST(SoftHaptics, AReplayOfASoftSceneIsRefusedNamingTheBody) {
-  const SceneModel scene = soft_block();
-  Recording rec;
-  rec.header.haptic_rate_hz = 1000.0;
-  rec.header.physics_step_s = 1e-3;
-  try {
-    replay(scene, rec, engine_def_for(scene));
-    FAIL() << "replayed";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("soft bodies (block)"), std::string::npos) << e.what();
+// ---- recordings of soft scenes replay bit for bit ----
+
+std::string out_path(const std::string& name) {
+  const std::filesystem::path dir =
+      std::filesystem::path(HAPTO_BINARY_DIR) / "test-out" / "soft_haptics";
+  std::filesystem::create_directories(dir);
+  return (dir / name).string();
+}
+
+// what a recorded run of the block did, read after it ended
+struct RecordedRun {
+  double max_force_n = 0.0;       // the first hand's
+  double min_hand_force_n = 0.0;  // the least of every hand's largest force
+  double max_dent_m = 0.0;
+  std::uint64_t soft_steps = 0;
+};
+
+// the scene's scripted hands on simulated deltas (the first presses the block 4.5 mm from
+// 1.4 s) recorded to path (one file per hand): in virtual time for `seconds`, or the haptic
+// threads and the physics thread on the wall clock until every hand has ticked as often,
+// the body has stepped a quarter as often and the first hand has pressed it (> 0.3 N)
+RecordedRun record_block(const SceneModel& scene, const std::string& path, double seconds,
+                         bool realtime) {
+  const device::DeviceModel model = *simulated_device_model(scene.def.device);
+  EngineDef def = engine_def_for(scene);
+  def.frame_rate_hz = 100.0;  // (frames only watch the dent: on the physics thread)
+  std::vector<HapticLoopDef*> loops{&def.haptic};
+  for (HapticLoopDef& more : def.more_hands) loops.push_back(&more);
+  std::vector<std::unique_ptr<device::SimDevice>> sims;
+  std::vector<std::unique_ptr<device::KinematicDevice>> tools;
+  std::vector<device::HapticDevice*> devices;
+  for (std::size_t i = 0; i < loops.size(); ++i) {
+    HapticLoopDef& loop = *loops[i];
+    loop.sched_fifo = false;
+    loop.lock_memory = false;
+    // a shared, loaded machine misses deadlines: the guard's holds would keep the force
+    // off for much of the press (what replays is the same either way, but the press must
+    // happen)
+    loop.watchdog_missed_deadlines = 1 << 30;
+    loop.compute_budget_s = 1e9;
+    sims.push_back(open_scene_sim_device(scene, model, !realtime, i));
+    tools.push_back(
+        std::make_unique<device::KinematicDevice>(*sims.back(), kinematic_def_of(loop)));
+    devices.push_back(tools.back().get());
   }
+  Engine engine(scene, devices, def);
+  RecordedRun out;
+  std::atomic<std::uint64_t> soft_steps{0};
+  std::atomic<bool> pressed{false};
+  // (both on the physics thread: the frames see the body, the trace the first hand)
+  engine.set_frame_sink([&](const FrameInput& in) {
+    out.max_dent_m = std::max(out.max_dent_m, in.soft->max_displacement_m(0));
+    soft_steps.store(in.soft->body(0).steps());
+  });
+  engine.set_trace_sink([&](const HapticState& s) {
+    if (s.in_contact && s.force_W.norm() > 0.3) pressed.store(true);
+  });
+  engine.record(path, "soft_block.yaml", std::vector<std::string>(devices.size(), "sim"));
+  if (realtime) {
+    engine.start();
+    // ready: counted ticks and steps and the press seen, however the machine's load
+    // stretches them
+    const auto ticks = static_cast<std::uint64_t>(std::lround(seconds * def.haptic.rate_hz));
+    EXPECT_TRUE(hapto_test::wait_until([&] {
+      for (std::size_t i = 0; i < devices.size(); ++i)
+        if (engine.haptic(i).ticks_now() < ticks) return false;
+      return soft_steps.load() >= ticks / 4 && pressed.load();
+    }));
+    engine.stop();
+  } else {
+    engine.run_for(seconds);
+  }
+  out.max_force_n = engine.haptic(0).max_force_n();
+  out.min_hand_force_n = out.max_force_n;
+  for (std::size_t i = 1; i < devices.size(); ++i)
+    out.min_hand_force_n = std::min(out.min_hand_force_n, engine.haptic(i).max_force_n());
+  out.soft_steps = engine.soft()->body(0).steps();
+  return out;
+}
+
+// every command compared, none differs
+void expect_bit_for_bit(const ReplayResult& r, const Recording& rec) {
+  EXPECT_EQ(r.ticks, rec.ticks.size());
+  EXPECT_EQ(r.uncompared, 0u);
+  EXPECT_EQ(r.mismatches, 0u) << "first at tick " << r.first_mismatch << ", max difference "
+                              << r.max_torque_difference << " N m";
+  EXPECT_EQ(r.max_torque_difference, 0.0);
+}
+
+TEST(SoftHaptics, AVirtualTimeRecordingOfTheBlockReplaysBitForBit) {
+  const SceneModel scene = soft_block();
+  const std::string path = out_path("virtual.haptorec");
+  const RecordedRun run = record_block(scene, path, 2.0, false);
+  // the hand pressed and dented the body: the replay has something to get wrong
+  EXPECT_GT(run.max_force_n, 0.3);
+  EXPECT_GT(run.max_dent_m, 1e-3);
+  const Recording rec = read_recording(path);
+  EXPECT_EQ(rec.header.version, kRecordingVersion);
+  EXPECT_TRUE(rec.header.physics);
+  ASSERT_EQ(rec.ticks.size(), 2000u);
+  EXPECT_EQ(rec.steps.size(), 2000u);    // every physics step, the soft ones every 4th
+  EXPECT_GE(rec.surfaces.size(), 400u);  // a new surface after each soft step
+  const ReplayResult r = replay(scene, rec, engine_def_for(scene));
+  expect_bit_for_bit(r, rec);
+  // the soft steps up to the last surface a tick held (the last step's may come after it)
+  EXPECT_GE(r.soft_steps, 4 * (run.soft_steps - 1));
+  std::printf(
+      "virtual time: %zu ticks, %zu physics steps (%llu soft), %zu surfaces, "
+      "%zu mismatches; max force %.3f N, dent %.2f mm\n",
+      r.ticks, r.steps, static_cast<unsigned long long>(run.soft_steps), rec.surfaces.size(),
+      r.mismatches, run.max_force_n, 1e3 * run.max_dent_m);
+  RecordProperty("ticks", std::to_string(r.ticks));
+  RecordProperty("soft_steps", std::to_string(r.soft_steps));
+
+  // the recorded orderings matter: a tick handed its surface one tick late, or a soft step
+  // given an earlier tick's hand, changes the commands from there on
+  Recording late = rec;
+  std::size_t k = 0;  // a surface while the hand presses (from 1.4 s)
+  while (late.surfaces.at(k).tick < 1700) ++k;
+  late.surfaces.at(k).tick += 1;
+  const ReplayResult e = replay(scene, late, engine_def_for(scene));
+  EXPECT_GT(e.mismatches, 0u);
+  EXPECT_EQ(e.first_mismatch, rec.surfaces[k].tick);
+  Recording stale = rec;
+  const std::size_t n = 1500;  // a soft step (1500 % 4 == 0) during the press
+  stale.steps.at(n - 1).state_tick -= 3;
+  const ReplayResult s = replay(scene, stale, engine_def_for(scene));
+  EXPECT_GT(s.mismatches, 0u);
+}
+
+TEST(SoftHaptics, ARealTimeRecordingOfTheBlockReplaysBitForBit) {
+  const SceneModel scene = soft_block();
+  const std::string path = out_path("realtime.haptorec");
+  const RecordedRun run = record_block(scene, path, 1.9, true);
+  EXPECT_GT(run.max_force_n, 0.3);
+  EXPECT_GT(run.max_dent_m, 1e-3);
+  const Recording rec = read_recording(path);
+  ASSERT_GE(rec.ticks.size(), 1900u);  // (the readiness waited for them)
+  ASSERT_GE(rec.steps.size(), 1900u);
+  ASSERT_GT(rec.surfaces.size(), 50u);  // (fewer than the soft steps when ticks starve)
+  // two threads: the ticks held each surface from a tick the clock chose, and the soft
+  // steps read the hand of whatever tick was newest (not one fixed lag, as in virtual time)
+  std::vector<std::int64_t> lags;
+  for (const StepRecord& s : rec.steps)
+    lags.push_back(static_cast<std::int64_t>(s.step) - static_cast<std::int64_t>(s.state_tick));
+  std::sort(lags.begin(), lags.end());
+  EXPECT_GT(std::unique(lags.begin(), lags.end()) - lags.begin(), 1);
+  const ReplayResult r = replay(scene, rec, engine_def_for(scene));
+  expect_bit_for_bit(r, rec);
+  EXPECT_GT(r.soft_steps, 1000u);
+  std::printf(
+      "real time: %zu ticks, %zu physics steps (%zu soft replayed), %zu surfaces, "
+      "%zu mismatches; max force %.3f N, dent %.2f mm\n",
+      r.ticks, r.steps, r.soft_steps, rec.surfaces.size(), r.mismatches, run.max_force_n,
+      1e3 * run.max_dent_m);
+  RecordProperty("ticks", std::to_string(r.ticks));
+  RecordProperty("soft_steps", std::to_string(r.soft_steps));
+}
+
+// the block pressed by two hands at once (a scene's devices:, the second 12 mm beside the
+// first): each hand's file replays bit for bit, from virtual and from real time
+SceneModel two_hand_block() {
+  std::string text = read_text_file(std::string(HAPTO_SOURCE_DIR) + "/scenes/soft_block.yaml");
+  text.resize(text.find("device:"));
+  const std::string hand = R"(    hand:
+      stiffness_n_per_m: 600
+      damping_n_s_per_m: 20
+      trajectory:
+        - { t_s: 0.0, position_m: [0.045, 0.0, 0.05] }
+        - { t_s: 0.8, position_m: [0.045, 0.0, 0.05] }
+        - { t_s: 1.4, position_m: [0.045, 0.0, 0.0355] }
+        - { t_s: 2.4, position_m: [0.045, 0.0, 0.0355] }
+)";
+  text += "devices:\n  - name: sim\n    workspace: { offset_m: [-0.051, 0.0, -0.02] }\n" + hand +
+          "  - name: sim\n    workspace: { offset_m: [-0.039, 0.0, -0.02] }\n" + hand;
+  return compile_scene(
+      parse_scene_text(text, std::string(HAPTO_SOURCE_DIR) + "/scenes/soft_block.yaml"));
+}
+
+TEST(SoftHaptics, TwoHandsOnTheBlockReplayBitForBitFromVirtualAndRealTime) {
+  const SceneModel scene = two_hand_block();
+  ASSERT_EQ(scene.def.more_hands.size(), 1u);
+  for (const bool realtime : {false, true}) {
+    const std::string path = out_path(realtime ? "two_rt.haptorec" : "two.haptorec");
+    const RecordedRun run = record_block(scene, path, 1.9, realtime);
+    EXPECT_GT(run.min_hand_force_n, 0.3) << "realtime " << realtime;  // both pressed
+    EXPECT_GT(run.max_dent_m, 1e-3) << "realtime " << realtime;
+    const std::vector<Recording> hands = read_recordings(path);
+    ASSERT_EQ(hands.size(), 2u);
+    const ReplayResult r = replay(scene, hands, engine_def_for(scene));
+    ASSERT_EQ(r.hands.size(), 2u);
+    for (std::size_t i = 0; i < 2; ++i) {
+      EXPECT_GT(hands[i].surfaces.size(), 50u) << "hand " << i;
+      EXPECT_EQ(r.hands[i].ticks, hands[i].ticks.size()) << "hand " << i;
+      EXPECT_EQ(r.hands[i].mismatches, 0u) << "realtime " << realtime << ", hand " << i
+                                           << ": first at tick " << r.hands[i].first_mismatch;
+    }
+    std::printf(
+        "two hands, %s: %zu ticks, %zu physics steps (%zu soft), %zu mismatches; "
+        "least hand's max force %.3f N, dent %.2f mm\n",
+        realtime ? "real time" : "virtual time", r.ticks, r.steps, r.soft_steps, r.mismatches,
+        run.min_hand_force_n, 1e3 * run.max_dent_m);
+  }
+}
+
+// read_recording(path) refuses at `field`
+void expect_refused_at(const std::string& path, const std::string& field) {
+  try {
+    (void)read_recording(path);
+    ADD_FAILURE() << "accepted " << path;
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), path) << e.what();
+    EXPECT_EQ(e.field(), field) << e.what();
+  }
+}
+
+// replay(rec) refuses naming the recording's file and `field`
+void expect_replay_refused(const SceneModel& scene, const Recording& rec,
+                           const std::string& field) {
+  try {
+    (void)replay(scene, rec, engine_def_for(scene));
+    ADD_FAILURE() << "replayed";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), rec.path) << e.what();
+    EXPECT_EQ(e.field(), field) << e.what();
+  }
+}
+
+TEST(SoftHaptics, ACorruptOrCutSoftRecordingIsALocatedErrorOrTruncated) {
+  const SceneModel scene = soft_block();
+  const std::string path = out_path("corrupt.haptorec");
+  record_block(scene, path, 1.6, false);
+  const Recording rec = read_recording(path);
+  ASSERT_GT(rec.surfaces.size(), 100u);
+  const std::string bytes = read_text_file(path);
+  // a soft surface record in the file (its 21 bytes found by value)
+  const SurfaceRecord& f = rec.surfaces[rec.surfaces.size() / 2];
+  std::string image(1, 'F');
+  image.append(reinterpret_cast<const char*>(&f.tick), 8);
+  image.append(reinterpret_cast<const char*>(&f.channel), 4);
+  image.append(reinterpret_cast<const char*>(&f.step), 8);
+  const std::size_t at = bytes.find(image);
+  ASSERT_NE(at, std::string::npos);
+  const auto write_changed = [&](std::size_t offset, const std::string& with) {
+    std::string b = bytes;
+    b.replace(at + offset, with.size(), with);
+    const std::string p = out_path("changed.haptorec");
+    std::FILE* out = std::fopen(p.c_str(), "wb");
+    std::fwrite(b.data(), 1, b.size(), out);
+    std::fclose(out);
+    return p;
+  };
+  const std::string byte = "byte " + std::to_string(at);
+  expect_refused_at(write_changed(9, std::string(4, '\xff')), byte);  // its channel
+  expect_refused_at(write_changed(13, std::string(8, '\0')), byte);   // its step, gone back
+  expect_refused_at(write_changed(0, "Q"), byte);                     // its tag
+
+  // cut anywhere (as a kill cuts it): what is left replays, the rest is not compared
+  for (const std::size_t cut : {at + 5, at + 21 + 3, bytes.size() / 3, bytes.size() - 9}) {
+    const std::string p = out_path("cut.haptorec");
+    std::FILE* out = std::fopen(p.c_str(), "wb");
+    std::fwrite(bytes.data(), 1, cut, out);
+    std::fclose(out);
+    const Recording c = read_recording(p);
+    EXPECT_LT(c.ticks.size() + c.steps.size(), rec.ticks.size() + rec.steps.size());
+    const ReplayResult r = replay(scene, c, engine_def_for(scene));
+    EXPECT_EQ(r.mismatches, 0u) << "cut at " << cut << ": first at tick " << r.first_mismatch;
+    EXPECT_EQ(r.ticks + r.uncompared, c.ticks.size()) << "cut at " << cut;
+    EXPECT_GT(r.ticks, 0u);
+  }
+
+  // in memory: a channel the scene does not have, a surface held before the hand state
+  // its step read, soft steps that read hand states of ticks never run
+  Recording channel = rec;
+  channel.surfaces.at(10).channel = 3;
+  expect_replay_refused(scene, channel, "soft");
+  Recording early_step = rec;  // a tick that held a surface before its step could run
+  early_step.surfaces.at(10).tick = early_step.surfaces.at(8).tick;
+  expect_replay_refused(scene, early_step, "steps");
+  Recording ahead = rec;
+  for (StepRecord& s : ahead.steps) s.state_tick += 100000;
+  expect_replay_refused(scene, ahead, "steps");
+  // a version 3 recording holds no soft steps
+  Recording old = rec;
+  old.header.version = 3;
+  expect_replay_refused(scene, old, "version");
 }
 
 }  // namespace

@@ -292,7 +292,8 @@ void HapticLoop::publish_stage(TickData& k) noexcept {
 }
 
 void HapticLoop::record_stage(const TickData& k) noexcept {
-  // what was read, what was sent (at the joints where there are joints), which poses
+  // what was read, what was sent (at the joints where there are joints), which poses and
+  // which soft surfaces
   if (!recorder_) return;
   TickRecord r;
   r.tick = counters_.ticks;
@@ -306,6 +307,10 @@ void HapticLoop::record_stage(const TickData& k) noexcept {
   }
   r.poses_step = bodies_.poses_step();
   r.flags = k.flags;
+  // the soft surfaces it held, where they changed (before the tick: never cut from it)
+  soft_.for_each_unrecorded([&](std::uint32_t channel, std::uint64_t step) {
+    recorder_->push_surface({r.tick, channel, step});
+  });
   recorder_->push_tick(r);
 }
 

@@ -4,7 +4,11 @@
 // then records: u8 tag ('T' tick at the joints, 'C' tick of a Cartesian device, 'S' step)
 // and its fields in a fixed order. Version 2 added 'C'; version 3 the header's hand, hands
 // (u32 each) and run_id (u64) after physics, for a run of several hands (one file each);
-// version 1 and 2 files read unchanged (hand 0 of 1).
+// version 4 the soft bodies' orderings: 'S' gains the tick of the hand state its soft step
+// read (u64 state_tick after impulses_tick), and 'F' records (u64 tick, u32 channel, u64
+// step) say from which tick on the hand held which soft step's surface of a channel. An
+// 'F' record is written before the tick record it belongs to. Version 1 to 3 files read
+// unchanged (hand 0 of 1 before 3; no soft steps before 4).
 #include "hapto/engine/haptics/recording.hpp"
 
 #include <fcntl.h>
@@ -25,10 +29,14 @@ namespace hapto::engine {
 namespace {
 
 constexpr char kMagic[8] = {'H', 'A', 'P', 'T', 'O', 'R', 'E', 'C'};
-constexpr std::uint32_t kVersion = 3;
+constexpr std::uint32_t kVersion = kRecordingVersion;
 constexpr std::uint32_t kOldestVersion = 1;  // the versions this build reads
 // the most hands a recording holds (a scene lists at most kMaxHands; this is the file's)
 constexpr std::uint32_t kMaxRecordedHands = 64;
+// the most soft channels (soft bodies felt) a recording names
+constexpr std::uint32_t kMaxRecordedChannels = 4096;
+// ticks popped per batch when draining (their surfaces written first)
+constexpr std::size_t kDrainBatch = 256;
 // the largest recording read back: 6 h at 1 kHz [bytes]
 constexpr std::uintmax_t kMaxRecordingBytes = std::uintmax_t{4} << 30;
 
@@ -121,6 +129,14 @@ void encode(const StepRecord& r, Bytes& b) {
   b.put('S');
   b.put(r.step);
   b.put(r.impulses_tick);
+  b.put(r.state_tick);
+}
+
+void encode(const SurfaceRecord& r, Bytes& b) {
+  b.put('F');
+  b.put(r.tick);
+  b.put(r.channel);
+  b.put(r.step);
 }
 
 // a device or a FIFO is written in place; a regular file (or a new one) is not
@@ -131,7 +147,8 @@ bool written_in_place(const std::string& path) {
 
 }  // namespace
 
-Recorder::Recorder(const std::string& path, const RecordingHeader& h) : path_(path) {
+Recorder::Recorder(const std::string& path, const RecordingHeader& h)
+    : path_(path), batch_(kDrainBatch) {
   if (written_in_place(path)) {
     file_ = std::fopen(path.c_str(), "wb");
   } else {
@@ -183,19 +200,34 @@ bool Recorder::drain() noexcept {
     // a failed disk: keep emptying the rings so the threads never see them full
     TickRecord t;
     StepRecord s;
+    SurfaceRecord f;
     while (ticks_.pop(t)) {
     }
     while (steps_.pop(s)) {
+    }
+    while (surfaces_.pop(f)) {
     }
     return false;
   }
   Bytes b;
   bool ok = true;
-  TickRecord t;
-  while (ok && ticks_.pop(t)) {
-    b.n = 0;
-    encode(t, b);
-    ok = std::fwrite(b.data, 1, b.n, file_) == b.n;
+  // a batch of ticks, then every surface record queued so far (those of the batch's ticks
+  // were pushed before them), then the batch: a cut file holds each tick's surfaces
+  for (bool more = true; ok && more;) {
+    std::size_t n = 0;
+    while (n < batch_.size() && ticks_.pop(batch_[n])) ++n;
+    more = n == batch_.size();
+    SurfaceRecord f;
+    while (ok && surfaces_.pop(f)) {
+      b.n = 0;
+      encode(f, b);
+      ok = std::fwrite(b.data, 1, b.n, file_) == b.n;
+    }
+    for (std::size_t i = 0; ok && i < n; ++i) {
+      b.n = 0;
+      encode(batch_[i], b);
+      ok = std::fwrite(b.data, 1, b.n, file_) == b.n;
+    }
   }
   StepRecord s;
   while (ok && steps_.pop(s)) {
@@ -233,6 +265,36 @@ void Recorder::discard() noexcept {
   if (!temp_path_.empty()) std::remove(temp_path_.c_str());
 }
 
+namespace {
+
+// a soft surface record after the ones before it: a channel a recording can name, ticks in
+// order, each channel's steps rising (InputError at its byte otherwise)
+void check_surface(const std::string& path, std::size_t at, const SurfaceRecord& f,
+                   const std::vector<SurfaceRecord>& before, std::vector<std::uint64_t>& last) {
+  const std::string field = "byte " + std::to_string(at);
+  if (f.channel >= kMaxRecordedChannels) {
+    throw InputError(path, 0, 0, field,
+                     "soft surface record of channel " + std::to_string(f.channel) + " (at most " +
+                         std::to_string(kMaxRecordedChannels) + "; a corrupt recording)");
+  }
+  if (!before.empty() && f.tick < before.back().tick) {
+    throw InputError(path, 0, 0, field,
+                     "soft surface record of tick " + std::to_string(f.tick) + " after tick " +
+                         std::to_string(before.back().tick) + " (a corrupt recording)");
+  }
+  // (last holds each channel's last step + 1; 0: none yet)
+  if (last.size() <= f.channel) last.resize(f.channel + 1, 0);
+  if (last[f.channel] > 0 && f.step < last[f.channel]) {
+    throw InputError(path, 0, 0, field,
+                     "soft surface record of channel " + std::to_string(f.channel) + ": step " +
+                         std::to_string(f.step) + " after step " +
+                         std::to_string(last[f.channel] - 1) + " (a corrupt recording)");
+  }
+  last[f.channel] = f.step + 1;
+}
+
+}  // namespace
+
 bool is_recording_file(const std::string& path) {
   std::FILE* f = written_in_place(path) ? nullptr : std::fopen(path.c_str(), "rb");
   if (!f) return false;
@@ -257,6 +319,8 @@ Recording read_recording(const std::string& path) {
                          std::to_string(kOldestVersion) + " to " + std::to_string(kVersion) + ")");
   }
   Recording rec;
+  rec.path = path;
+  rec.header.version = version;
   rec.header.scene = r.str(1 << 16);
   rec.header.device = r.str(1 << 16);
   rec.header.haptic_rate_hz = r.get<double>();
@@ -290,6 +354,7 @@ Recording read_recording(const std::string& path) {
   check("haptic_rate_hz", rec.header.haptic_rate_hz, 500.0, 4000.0, "Hz");
   check("physics_step_s", rec.header.physics_step_s, 1e-6, 0.1, "s");
   // records until the end; a record cut by a stop is dropped
+  std::vector<std::uint64_t> surface_step;  // per channel, its last surface record's step
   while (r.at < buf.size()) {
     const std::size_t start = r.at;
     const char tag = r.get<char>();
@@ -334,7 +399,17 @@ Recording read_recording(const std::string& path) {
       StepRecord s;
       s.step = r.get<std::uint64_t>();
       s.impulses_tick = r.get<std::uint64_t>();
+      if (version >= 4) s.state_tick = r.get<std::uint64_t>();
       if (r.ok) rec.steps.push_back(s);
+    } else if (tag == 'F' && version >= 4) {
+      SurfaceRecord f;
+      f.tick = r.get<std::uint64_t>();
+      f.channel = r.get<std::uint32_t>();
+      f.step = r.get<std::uint64_t>();
+      if (r.ok) {
+        check_surface(path, start, f, rec.surfaces, surface_step);
+        rec.surfaces.push_back(f);
+      }
     } else {
       throw InputError(path, 0, 0, "byte " + std::to_string(start),
                        "unknown record tag (a corrupt recording)");

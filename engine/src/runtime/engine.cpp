@@ -127,7 +127,7 @@ void Engine::record(const std::string& path, const std::string& scene_file,
   h.scene = scene_file;
   h.haptic_rate_hz = def_.haptic.rate_hz;
   h.physics_step_s = def_.physics.step_s;
-  h.physics = physics_ != nullptr;
+  h.physics = steps_physics();  // (rigid or soft bodies: the steps are recorded)
   h.hands = static_cast<std::uint32_t>(hands_.size());
   // the files of one run share an id (the clock's nanoseconds and this engine's address)
   h.run_id = static_cast<std::uint64_t>(std::llround(monotonic_seconds() * 1e9)) ^
@@ -190,8 +190,10 @@ void Engine::physics_step() noexcept {
   ++counters_.physics_steps;
   physics_t_ += def_.physics.step_s;
   steps_now_.store(counters_.physics_steps, std::memory_order_relaxed);
-  for (std::size_t i = 0; physics_ && i < recorders_.size(); ++i)
-    recorders_[i]->push_step({physics_->steps(), impulse_ticks_[i]});
+  // per hand: the tick of the impulse sums the bodies got, and of the hand state the soft
+  // bodies read
+  for (std::size_t i = 0; i < recorders_.size(); ++i)
+    recorders_[i]->push_step({counters_.physics_steps, impulse_ticks_[i], hand_states_[i].tick});
   step_time_->record(monotonic_seconds() - t0);
 }
 

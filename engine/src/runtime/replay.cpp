@@ -1,15 +1,22 @@
 // replay.cpp: recorded samples in, recorded exchange order, commands compared.
+//
+// Soft bodies: the soft world steps lazily, in the recorded order, when a tick needs the
+// surface of a step not run yet (each step against the hand states of its recorded ticks);
+// each step's surfaces and contact models queue per hand and channel, and each tick is
+// handed, before it runs, the surface its recording says it held.
 #include "hapto/engine/runtime/replay.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <deque>
 #include <stdexcept>
 
 #include "hapto/core/errors.hpp"
 #include "hapto/device/device_spec.hpp"
 #include "hapto/device/kinematic_device.hpp"
 #include "hapto/device/model/model_io.hpp"
+#include "hapto/engine/runtime/soft_world.hpp"
 
 namespace hapto::engine {
 
@@ -78,6 +85,14 @@ namespace {
 constexpr std::size_t kHistory = 1u << 12;
 constexpr std::size_t kPoseHistory = 1u << 10;
 
+// a soft body's surface after one of its steps, not handed to a hand yet: the step, the
+// surface and the hand's contact model then
+struct QueuedSurface {
+  std::uint64_t step = 0;
+  std::vector<Eigen::Vector3d> surface;
+  SoftContactModel contact;
+};
+
 // one hand of a replay: its recorded stream, the device playing it, where it is
 struct ReplayHand {
   const Recording* rec = nullptr;
@@ -91,9 +106,98 @@ struct ReplayHand {
   std::size_t next = 0;          // the next tick record
   std::uint64_t last_tick = 0;   // the tick number last run (0: none)
   std::uint64_t poses_step = 0;  // the step whose poses its mailbox holds
+  // soft bodies: the state each tick published (by tick), the next surface record, and per
+  // channel the surfaces queued and the step handed over
+  std::vector<HapticState> states;
+  std::size_t next_surface = 0;
+  std::vector<std::deque<QueuedSurface>> queued;
+  std::vector<std::uint64_t> held;
   ReplayHandResult result;
   bool done() const { return next >= rec->ticks.size(); }
 };
+
+// the soft world's side of a replay
+struct SoftReplay {
+  SoftWorld* world = nullptr;
+  std::size_t next = 0;             // soft steps run (the next step record)
+  std::size_t count = 0;            // the step records every file holds
+  std::vector<HapticState> inputs;  // each hand's state for a step (work)
+};
+
+enum class Wait { kNone, kBlocked, kPast };  // ready; another hand first; past the records
+
+// the next soft step, once every hand has run the tick whose state it read; its surfaces
+// queued for every hand
+Wait soft_step(SoftReplay& soft, std::vector<ReplayHand>& hands) {
+  if (soft.next >= soft.count) return Wait::kPast;
+  for (std::size_t i = 0; i < hands.size(); ++i) {
+    const std::uint64_t t = hands[i].rec->steps[soft.next].state_tick;
+    if (t > hands[i].last_tick) return hands[i].done() ? Wait::kPast : Wait::kBlocked;
+    if (t + kHistory <= hands[i].last_tick) {
+      throw std::runtime_error("replay: a soft step read a hand state older than the history");
+    }
+    soft.inputs[i] = hands[i].states[t % kHistory];
+  }
+  soft.world->step(soft.inputs.data(), soft.inputs.size());
+  ++soft.next;
+  for (std::size_t i = 0; i < hands.size(); ++i) {
+    ReplayHand& h = hands[i];
+    const auto& channels = h.loop->exchange().soft;
+    for (std::size_t c = 0; c < channels.size(); ++c) {
+      const auto body = static_cast<std::size_t>(channels[c]->body);
+      if (!soft.world->stepped(body)) continue;
+      h.queued[c].push_back({soft.world->body(body).steps(), soft.world->surface_W(body),
+                             soft.world->contact_model(body, i)});
+    }
+  }
+  return Wait::kNone;
+}
+
+// before hand hi's tick r: every soft surface its recording says it held by then, produced
+// (soft steps run as needed) and handed to its channel
+Wait hand_surfaces(std::size_t hi, std::vector<ReplayHand>& hands, const TickRecord& r,
+                   SoftReplay& soft) {
+  ReplayHand& h = hands[hi];
+  const std::vector<SurfaceRecord>& records = h.rec->surfaces;
+  const auto& channels = h.loop->exchange().soft;
+  const auto corrupt = [&](const SurfaceRecord& f, const std::string& what) {
+    return InputError(h.rec->path, 0, 0, "soft",
+                      "tick " + std::to_string(f.tick) + " held step " + std::to_string(f.step) +
+                          " of soft channel " + std::to_string(f.channel) + ", " + what);
+  };
+  std::size_t k = h.next_surface;
+  for (; k < records.size() && records[k].tick <= r.tick; ++k) {
+    const SurfaceRecord& f = records[k];
+    if (f.channel >= channels.size()) {
+      throw corrupt(f, "but the scene has " + std::to_string(channels.size()) +
+                           " soft bodies felt (a recording of another scene, or corrupt)");
+    }
+    const auto body = static_cast<std::size_t>(channels[f.channel]->body);
+    while (soft.world->body(body).steps() < f.step) {
+      const Wait w = soft_step(soft, hands);
+      if (w != Wait::kNone) return w;
+    }
+  }
+  for (; h.next_surface < k; ++h.next_surface) {
+    const SurfaceRecord& f = records[h.next_surface];
+    if (f.step == h.held[f.channel]) continue;
+    std::deque<QueuedSurface>& q = h.queued[f.channel];
+    while (!q.empty() && q.front().step < f.step) q.pop_front();
+    if (q.empty() || q.front().step != f.step) {
+      throw corrupt(f, "which the soft steps never published (a corrupt recording)");
+    }
+    SoftSurfaceChannel& channel = *channels[f.channel];
+    SoftSurfaceSlot& slot = channel.surfaces.back();
+    if (!slot.bvh || !slot.bvh->refit(q.front().surface)) {
+      throw corrupt(f, "whose surface does not refit (a corrupt recording)");
+    }
+    slot.step = f.step;
+    slot.contact = q.front().contact;
+    channel.surfaces.publish();
+    h.held[f.channel] = f.step;
+  }
+  return Wait::kNone;
+}
 
 // the recorded tick: flags, the poses of its step, the tick, its command compared
 void replay_tick(ReplayHand& h, const TickRecord& r, const std::vector<BodyPoses>& poses,
@@ -112,6 +216,10 @@ void replay_tick(ReplayHand& h, const TickRecord& r, const std::vector<BodyPoses
   h.last_tick = r.tick;
   ++h.result.ticks;
   h.history[r.tick % kHistory] = h.loop->bodies().impulses();
+  if (!h.states.empty()) {
+    HapticState st;
+    if (h.loop->exchange().state.read(st)) h.states[st.tick % kHistory] = st;
+  }
   ReplayHandResult& out = h.result;
   if (h.cartesian) {
     const device::ToolCommand& sent = h.loop->last_command();
@@ -139,12 +247,16 @@ ReplayResult replay_hands(const SceneModel& scene, const std::vector<const Recor
                                 " recorded hands for a scene of " +
                                 std::to_string(def.more_hands.size() + 1));
   }
-  // soft bodies step on the physics thread and their surfaces reach each tick when they
-  // come; the recording holds neither (docs/soft.md, Feeling it, limits)
-  if (!scene.soft.empty()) {
-    throw std::invalid_argument("replay: the scene has soft bodies (" + scene.soft.front()->name +
-                                "), whose steps a recording does not hold yet: it cannot be "
-                                "replayed bit for bit");
+  // soft bodies: a recording before version 4 holds neither their steps' hand states nor
+  // the surfaces each tick held
+  for (const Recording* r : recs) {
+    if (!scene.soft.empty() && r->header.version < 4) {
+      throw InputError(r->path, 0, 0, "version",
+                       std::to_string(r->header.version) +
+                           ": a recording of this version holds no soft steps, and the scene "
+                           "has soft bodies (" +
+                           scene.soft.front()->name + "): record it again");
+    }
   }
   const RecordingHeader& head = recs.front()->header;
   def.haptic.rate_hz = head.haptic_rate_hz;
@@ -181,6 +293,19 @@ ReplayResult replay_hands(const SceneModel& scene, const std::vector<const Recor
   // the steps every file holds
   std::size_t step_count = physics ? recs.front()->steps.size() : 0;
   for (const Recording* r : recs) step_count = std::min(step_count, r->steps.size());
+  // the soft world, stepped when a tick needs it
+  SoftReplay soft;
+  soft.world = engine.soft();
+  if (soft.world) {
+    soft.count = recs.front()->steps.size();
+    for (const Recording* r : recs) soft.count = std::min(soft.count, r->steps.size());
+    soft.inputs.resize(hands.size());
+    for (ReplayHand& h : hands) {
+      h.states.resize(kHistory);  // (tick 0: the state before any tick)
+      h.queued.resize(h.loop->exchange().soft.size());
+      h.held.assign(h.loop->exchange().soft.size(), 0);  // the rest surfaces
+    }
+  }
 
   ReplayResult out;
   std::size_t next_step = 0;
@@ -194,11 +319,20 @@ ReplayResult replay_hands(const SceneModel& scene, const std::vector<const Recor
     bool progressed = false;
     // every hand's ticks up to one that needs a step not taken yet; one that needs a step
     // past the last there is ends that hand's comparison (the rest are not compared)
-    for (ReplayHand& h : hands) {
+    for (std::size_t i = 0; i < hands.size(); ++i) {
+      ReplayHand& h = hands[i];
       while (!h.done()) {
         const TickRecord& r = h.rec->ticks[h.next];
+        const std::size_t soft_before = soft.next;
+        Wait wait = Wait::kNone;
         if (physics && r.poses_step > physics->steps()) {
-          if (next_step < step_count) break;
+          wait = next_step < step_count ? Wait::kBlocked : Wait::kPast;
+        } else if (soft.world) {
+          wait = hand_surfaces(i, hands, r, soft);  // (may run soft steps)
+        }
+        progressed = progressed || soft.next != soft_before;
+        if (wait == Wait::kBlocked) break;
+        if (wait == Wait::kPast) {
           h.result.uncompared = h.rec->ticks.size() - h.next;
           h.next = h.rec->ticks.size();
           progressed = true;
@@ -209,8 +343,13 @@ ReplayResult replay_hands(const SceneModel& scene, const std::vector<const Recor
       }
     }
     if (next_step >= step_count) {
-      if (!progressed) break;
-      continue;
+      if (progressed) continue;
+      if (!all_done()) {
+        throw InputError(recs.front()->path, 0, 0, "steps",
+                         "the recorded ticks and soft steps wait on each other (a corrupt "
+                         "recording)");
+      }
+      break;
     }
     // the next step, once every hand has run the tick whose sums it applied
     bool ready = true;
@@ -246,6 +385,8 @@ ReplayResult replay_hands(const SceneModel& scene, const std::vector<const Recor
     ++next_step;
     ++out.steps;
   }
+  out.soft_steps = soft.next;
+  out.steps = std::max(out.steps, soft.next);
   for (std::size_t i = 0; i < hands.size(); ++i) {
     const ReplayHandResult& h = hands[i].result;
     out.ticks += h.ticks;

@@ -171,7 +171,10 @@ class HapticLoop {
   HapticExchange& exchange() noexcept { return exchange_; }
 
   // record every tick (set before start(); the recorder outlives the loop's run)
-  void set_recorder(Recorder* recorder) noexcept { recorder_ = recorder; }
+  void set_recorder(Recorder* recorder) noexcept {
+    recorder_ = recorder;
+    soft_.forget_recorded();  // the new recording is told every soft surface held
+  }
   // turn force off for watchdog_hold_s as the watchdog does on the wall clock (missed
   // deadlines, an overrun budget), and say so in the recording (replay, fault tests)
   void trip_watchdog() noexcept;

@@ -15,6 +15,10 @@
 // format above, its ticks and every physics step with the tick of that hand's impulse
 // sums the step applied; the header ties them together (hand, hands, run_id) and
 // read_recordings() reads and checks the whole set.
+//
+// Soft bodies add two more orderings (version 4): which soft step's published surface
+// each tick held (a SurfaceRecord whenever a tick holds a newer one of a channel), and
+// which tick's hand state each physics step's soft step read (StepRecord::state_tick).
 #pragma once
 
 #include <atomic>
@@ -51,6 +55,15 @@ struct TickRecord {
 struct StepRecord {
   std::uint64_t step = 0;           // after this step
   std::uint64_t impulses_tick = 0;  // the impulse sums applied were those of this tick
+  std::uint64_t state_tick = 0;     // the soft bodies read the hand state of this tick (v4)
+};
+
+// from this tick on, the hand held the surface of soft channel `channel` (its index in the
+// exchange's soft channels) published after that body's step `step` (v4)
+struct SurfaceRecord {
+  std::uint64_t tick = 0;
+  std::uint32_t channel = 0;
+  std::uint64_t step = 0;
 };
 
 struct RecordingHeader {
@@ -64,13 +77,20 @@ struct RecordingHeader {
   std::uint32_t hand = 0;
   std::uint32_t hands = 1;
   std::uint64_t run_id = 0;
+  // the file's format version (a recording made now: kRecordingVersion); before 4 a file
+  // holds no soft steps and cannot replay a scene with soft bodies
+  std::uint32_t version = 4;
 };
 
+inline constexpr std::uint32_t kRecordingVersion = 4;
+
 struct Recording {
+  std::string path;  // the file read (read_recording), for errors found in replay
   RecordingHeader header;
   std::vector<TickRecord> ticks;
   std::vector<StepRecord> steps;
-  bool truncated = false;  // the file ended inside a record
+  std::vector<SurfaceRecord> surfaces;  // in tick order
+  bool truncated = false;               // the file ended inside a record
 };
 
 // a single-producer single-consumer ring of fixed-size records (drops when full)
@@ -124,6 +144,11 @@ class Recorder {
   void push_step(const StepRecord& r) noexcept {
     if (open_.load(std::memory_order_relaxed)) steps_.push(r);
   }
+  // (the haptic thread, before the tick's push_tick: a cut file never holds a tick without
+  // the surfaces it held)
+  void push_surface(const SurfaceRecord& r) noexcept {
+    if (open_.load(std::memory_order_relaxed)) surfaces_.push(r);
+  }
   // write what is queued; false (and error() says why) when the disk refuses
   bool drain() noexcept;
   // drain, close and rename into place; false on a write error (what was written then
@@ -133,7 +158,9 @@ class Recorder {
   // recording at path stays (a run whose other hands' files could not be created)
   void discard() noexcept;
   const std::string& error() const noexcept { return error_; }
-  std::uint64_t dropped() const noexcept { return ticks_.dropped() + steps_.dropped(); }
+  std::uint64_t dropped() const noexcept {
+    return ticks_.dropped() + steps_.dropped() + surfaces_.dropped();
+  }
   const std::string& path() const noexcept { return path_; }
   // closed (or never opened): the file is whole and in place, unless error() says otherwise
   bool closed() const noexcept { return !open_.load(); }
@@ -144,6 +171,8 @@ class Recorder {
   std::FILE* file_ = nullptr;
   RecordRing<TickRecord> ticks_;
   RecordRing<StepRecord> steps_;
+  RecordRing<SurfaceRecord> surfaces_;
+  std::vector<TickRecord> batch_;  // ticks popped, written after the surfaces pushed before them
   std::string error_;
   std::atomic<bool> open_{false};
 };

@@ -113,6 +113,7 @@ class Engine {
   const PhysicsWorld* physics() const noexcept { return physics_.get(); }
   // the soft bodies (null when the scene has none or physics is off); read after stop()
   const SoftWorld* soft() const noexcept { return soft_.get(); }
+  SoftWorld* soft() noexcept { return soft_.get(); }  // (replay steps it)
   // read after stop() (or on the physics thread); physics_steps_now() any time
   const EngineCounters& counters() const noexcept { return counters_; }
   std::uint64_t physics_steps_now() const noexcept { return steps_now_.load(); }

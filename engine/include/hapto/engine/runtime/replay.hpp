@@ -5,7 +5,10 @@
 // gets the body poses of the recorded step. The commands the engine sends are compared
 // with the recorded ones bit for bit. Several hands replay in lockstep: each hand's ticks
 // wait for the steps whose poses they had, each step for the ticks whose impulses it
-// applied.
+// applied. Soft bodies step in the recorded order against the hand states of their
+// recorded ticks, and each tick is handed the soft surface it held (a recording of
+// version 4 or later; an older one on a scene with soft bodies is an InputError naming
+// its version).
 #pragma once
 
 #include <cstddef>
@@ -76,7 +79,8 @@ struct ReplayHandResult {
 // first mismatch the first hand's that has one)
 struct ReplayResult {
   std::size_t ticks = 0;
-  std::size_t steps = 0;
+  std::size_t steps = 0;       // physics steps replayed (the rigid bodies', or the soft ones')
+  std::size_t soft_steps = 0;  // of them, the soft world's (those the ticks' surfaces needed)
   std::size_t mismatches = 0;
   std::size_t first_mismatch = 0;
   std::size_t first_mismatch_hand = 0;

@@ -47,6 +47,8 @@ class SoftWorld {
     return bodies_[i].hands[hand].model;
   }
   int world_object(std::size_t i) const noexcept { return bodies_[i].world_object; }
+  // body i stepped in the last physics step (publish() gives its surface then)
+  bool stepped(std::size_t i) const noexcept { return bodies_[i].stepped; }
 
   std::size_t size() const noexcept { return bodies_.size(); }
   const SoftObjectModel& model(std::size_t i) const noexcept { return *bodies_[i].model; }
