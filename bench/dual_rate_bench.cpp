@@ -3,6 +3,7 @@
 //  - the haptic tick (compute time, period jitter) on the wall clock with physics and
 //    frames running on the other thread, against physics and frames off (same scene);
 //  - Bullet's step for 10, 100 and 1000 pegs standing on a plate (the peg-in-hole family);
+//  - the haptic tick while a soft block of 1.5k-11k elements steps at 200 Hz beside it;
 //  - the default main job end to end (virtual time, frames on).
 // Counters are in microseconds (tick_*, period_*) or milliseconds (step, job).
 #include <benchmark/benchmark.h>
@@ -18,6 +19,7 @@
 #include <string>
 
 #include "hapto/core/clock.hpp"
+#include "hapto/core/input_files.hpp"
 #include "hapto/device/model/kinematics.hpp"
 #include "hapto/device/model/model_io.hpp"
 #include "hapto/device/sim/sim_device.hpp"
@@ -102,6 +104,84 @@ void BM_HapticTickRealTime(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_HapticTickRealTime)->Arg(0)->Arg(1)->Iterations(1)->Unit(benchmark::kMillisecond);
+
+// scenes/soft_block.yaml on cells of `resolution_m`, stepped at 200 Hz (step_s 5 ms), the
+// hand pressing from 1.4 s to the end (20 s)
+engine::SceneModel soft_block(double resolution_m) {
+  std::string text = read_text_file(HAPTO_SOURCE_DIR "/scenes/soft_block.yaml");
+  const auto replace = [&text](const std::string& a, const std::string& b) {
+    text.replace(text.find(a), a.size(), b);
+  };
+  replace("resolution_m: 0.005", "resolution_m: " + std::to_string(resolution_m));
+  replace("step_s: 0.004", "step_s: 0.005");
+  replace("{ t_s: 2.4,", "{ t_s: 20.0,");
+  replace("{ t_s: 2.8,", "{ t_s: 20.4,");
+  return engine::compile_scene(
+      engine::parse_scene_text(text, HAPTO_SOURCE_DIR "/scenes/soft_block.yaml"));
+}
+
+// the haptic tick in real time while a soft block of cells of range(0) um steps on the
+// other thread (asked for at 200 Hz) and, when range(1) is 1, frames render off-screen at
+// 30 Hz (EGL, PNGs written) on that thread too; the hand presses the block for the last
+// 8.6 of 10 s (its contact model's three solves a step)
+void BM_SoftTickRealTime(benchmark::State& state) {
+  const double seconds = 10.0;
+  const engine::SceneModel scene = soft_block(1e-6 * static_cast<double>(state.range(0)));
+  const bool with_frames = state.range(1) != 0;
+  for (auto _ : state) {
+    PathDevice dev(scene.def.run);
+    dev.open();
+    engine::EngineDef def = engine::engine_def_for(scene);
+    def.frame_rate_hz = with_frames ? 30.0 : 0.0;
+    engine::Engine eng(scene, dev, def);
+    view::SceneFramesDef fd;
+    fd.folder = (std::filesystem::temp_directory_path() / "hapto_bench_soft_frames").string();
+    view::SceneFrames frames(scene, fd);
+    if (with_frames) {
+      eng.set_frame_sink([&frames](const engine::FrameInput& in) { frames.frame(in); });
+      eng.set_frame_thread_end([&frames] { frames.finish(); });
+    }
+    const double t0 = monotonic_seconds();
+    eng.start();
+    sleep_until_seconds(t0 + seconds);
+    eng.stop();
+    const double wall = monotonic_seconds() - t0;
+    const engine::HapticLoop& loop = eng.haptic();
+    const engine::SoftWorld& soft = *eng.soft();
+    state.counters["elements"] = static_cast<double>(scene.soft[0]->mesh.element_count());
+    state.counters["nodes"] = static_cast<double>(scene.soft[0]->mesh.node_count());
+    state.counters["tick_p50_us"] = 1e6 * loop.compute_time().quantile(0.5);
+    state.counters["tick_p99_us"] = 1e6 * loop.compute_time().quantile(0.99);
+    state.counters["tick_p99_9_us"] = 1e6 * loop.compute_time().quantile(0.999);
+    state.counters["tick_max_us"] = 1e6 * loop.compute_time().max();
+    state.counters["period_p99_9_us"] = 1e6 * loop.period().quantile(0.999);
+    state.counters["missed"] = static_cast<double>(loop.counters().missed_deadlines);
+    state.counters["soft_hz"] = static_cast<double>(soft.body(0).steps()) / wall;
+    // (the histogram's bins end at 10 ms: the mean and the largest step, not quantiles)
+    state.counters["soft_step_ms_mean"] = 1e3 * soft.step_time().mean();
+    state.counters["soft_step_ms_max"] = soft.step_ms_max();
+    state.counters["soft_busy"] =
+        soft.step_time().mean() * static_cast<double>(soft.body(0).steps()) / wall;
+    state.counters["dropped_steps"] = static_cast<double>(eng.counters().physics_dropped_steps);
+    state.counters["frames"] = frames.frames_written();
+    state.counters["fps"] = frames.frames_written() / wall;
+    state.SetLabel("SCHED_FIFO: " + loop.realtime().sched_fifo);
+  }
+}
+// 10,800 elements (2.7 mm cells), 5,184 (3.4 mm), 3,000 (4 mm), 1,536 (5 mm, the
+// shipped), 648 (6.7 mm), 450 (8 mm)
+BENCHMARK(BM_SoftTickRealTime)
+    ->Args({2700, 1})
+    ->Args({3400, 1})
+    ->Args({4000, 1})
+    ->Args({5000, 1})
+    ->Args({6700, 1})
+    ->Args({8000, 1})
+    ->Args({2700, 0})
+    ->Args({3400, 0})
+    ->Args({4000, 0})
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond);
 
 // n pegs (10 mm square, 40 mm tall) standing in a grid on a plate
 engine::SceneModel peg_field(int n) {
