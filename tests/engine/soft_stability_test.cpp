@@ -246,39 +246,49 @@ double boundary_at_the_press() {
 }
 
 // at the shipped scene's 800 N/m, a quarter of the boundary, from 1 kPa to 1 MPa
-TEST(SoftStability, AtTheScenesStiffnessTheEnergyDoesNotGrowFromOneKilopascalToOneMegapascal) {
-  for (const double E : {1e3, 1e4, 1e5, 1e6}) {
-    const Tap t = press_and_tap({.E = E});
-    EXPECT_GT(t.force_n, 0.0) << "E " << E;
-    EXPECT_LT(t.k_tick_n_per_m, t.k_crit_n_per_m);
-    EXPECT_LT(t.late_ke_j, 0.8 * t.early_ke_j) << "E " << E;
-    // (at 1 kPa the tissue rebounding after the tap takes the surface past the point
-    // proxy, which is then inside the block, free: docs/soft.md, Feeling it, "not yet")
-    if (E > 1e3) {
-      EXPECT_FALSE(t.left) << "E " << E;
-    }
-    EXPECT_EQ(t.soft_faults, 0u);
-    EXPECT_EQ(t.non_finite, 0u);
+class SoftStabilityAtTheScenesStiffness : public testing::TestWithParam<double> {};
+
+TEST_P(SoftStabilityAtTheScenesStiffness, TheEnergyAfterATapDoesNotGrow) {
+  const double E = GetParam();
+  const Tap t = press_and_tap({.E = E});
+  EXPECT_GT(t.force_n, 0.0);
+  EXPECT_LT(t.k_tick_n_per_m, t.k_crit_n_per_m);
+  EXPECT_LT(t.late_ke_j, 0.8 * t.early_ke_j);
+  // (at 1 kPa the tissue rebounding after the tap takes the surface past the point
+  // proxy, which is then inside the block, free: docs/soft.md, Feeling it, "found")
+  if (E > 1e3) {
+    EXPECT_FALSE(t.left);
   }
+  EXPECT_EQ(t.soft_faults, 0u);
+  EXPECT_EQ(t.non_finite, 0u);
 }
 
+INSTANTIATE_TEST_SUITE_P(FromOneKilopascalToOneMegapascal, SoftStabilityAtTheScenesStiffness,
+                         testing::Values(1e3, 1e4, 1e5, 1e6));
+
 // K at 6x the boundary: a 100 MPa body (K_t = K within 1 %) buzzes without passivity
-// control, as the closed form says, and stays on with it; a 1 MPa block, whose series
-// compliance and damping hold K_t and the contact's stiffness down, is stable without it
+// control, as the closed form says, and stays on with it
 TEST(SoftStability, SixTimesAboveTheBoundaryPassivityControlHoldsAStiffBodyThatBuzzesWithoutIt) {
   const double K = 6.0 * boundary_at_the_press();
   const Tap stiff = press_and_tap({.E = 1e8, .K = K});
   const Tap held = press_and_tap({.E = 1e8, .K = K, .passivity = true});
-  const Tap tissue = press_and_tap({.E = 1e6, .K = K});
   EXPECT_GT(stiff.k_tick_n_per_m, 0.99 * K);
   EXPECT_GT(stiff.predicted_ratio, 2.0);  // the closed form: it grows
   EXPECT_GT(stiff.late_ke_j, 2.0 * stiff.early_ke_j);
   EXPECT_TRUE(stiff.left);  // it bounced off
   EXPECT_FALSE(held.left);
   EXPECT_LT(held.late_ke_j, 1.25 * held.early_ke_j);
+}
+
+// there a 1 MPa block, whose series compliance and damping hold K_t and the contact's
+// stiffness down, is stable without passivity control, though K_t is above the boundary
+TEST(SoftStability, SixTimesAboveTheBoundaryAOneMegapascalBlockIsStableWithoutPassivityControl) {
+  const double K = 6.0 * boundary_at_the_press();
+  const Tap tissue = press_and_tap({.E = 1e6, .K = K});
   EXPECT_GT(tissue.k_tick_n_per_m, 2.0 * tissue.k_crit_n_per_m);
   EXPECT_LT(tissue.late_ke_j, 0.5 * tissue.early_ke_j);
   EXPECT_FALSE(tissue.left);
+  EXPECT_EQ(tissue.soft_faults, 0u);
 }
 
 // on a 1 kPa block at 6x the boundary the local model renders K_t far below it between
