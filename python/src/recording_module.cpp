@@ -159,13 +159,14 @@ py::dict read(py::handle path_arg) {
   py::list surface_fields;
   surface_fields.append(py::make_tuple("tick", "u8"));
   surface_fields.append(py::make_tuple("channel", "u4"));
-  surface_fields.append(py::make_tuple("step", "u8"));
+  surface_fields.append(py::make_tuple("publication", "u8"));
   const std::size_t nf = r.surfaces.size();
   py::array surfaces = np.attr("zeros")(nf, np.attr("dtype")(surface_fields));
   fill<std::uint64_t>(surfaces, {"tick"}, nf, [&](std::size_t i) { return r.surfaces[i].tick; });
   fill<std::uint32_t>(surfaces, {"channel"}, nf,
                       [&](std::size_t i) { return r.surfaces[i].channel; });
-  fill<std::uint64_t>(surfaces, {"step"}, nf, [&](std::size_t i) { return r.surfaces[i].step; });
+  fill<std::uint64_t>(surfaces, {"publication"}, nf,
+                      [&](std::size_t i) { return r.surfaces[i].publication; });
 
   using namespace pybind11::literals;
   return py::dict(

@@ -263,6 +263,7 @@ struct RecordedRun {
   double min_hand_force_n = 0.0;  // the least of every hand's largest force
   double max_dent_m = 0.0;
   std::uint64_t soft_steps = 0;
+  int frozen = 0;  // bodies frozen by their guard
 };
 
 // the scene's scripted hands on simulated deltas (the first presses the block 4.5 mm from
@@ -325,6 +326,7 @@ RecordedRun record_block(const SceneModel& scene, const std::string& path, doubl
   for (std::size_t i = 1; i < devices.size(); ++i)
     out.min_hand_force_n = std::min(out.min_hand_force_n, engine.haptic(i).max_force_n());
   out.soft_steps = engine.soft()->body(0).steps();
+  out.frozen = engine.soft()->frozen();
   return out;
 }
 
@@ -405,6 +407,25 @@ TEST(SoftHaptics, ARealTimeRecordingOfTheBlockReplaysBitForBit) {
       1e3 * run.max_dent_m);
   RecordProperty("ticks", std::to_string(r.ticks));
   RecordProperty("soft_steps", std::to_string(r.soft_steps));
+}
+
+// the body's guard freezes it as the hand meets it (a speed limit of 3 cm/s, after ~306 soft
+// steps): the surface that stays, and the contact model the frozen body no longer gives,
+// replay as they were felt
+TEST(SoftHaptics, ARecordingOfABodyFrozenMidPressReplaysBitForBit) {
+  SceneModel scene = soft_block();
+  auto m = std::make_shared<SoftObjectModel>(*scene.soft[0]);
+  m->body.max_speed_m_s = 0.03;
+  scene.soft[0] = m;
+  const std::string path = out_path("frozen.haptorec");
+  const RecordedRun run = record_block(scene, path, 2.0, false);
+  ASSERT_EQ(run.frozen, 1);
+  EXPECT_GT(run.soft_steps, 300u);  // (frozen during the press, not before it)
+  const Recording rec = read_recording(path);
+  const ReplayResult r = replay(scene, rec, engine_def_for(scene));
+  expect_bit_for_bit(r, rec);
+  std::printf("frozen after %llu soft steps: %zu ticks, %zu mismatches\n",
+              static_cast<unsigned long long>(run.soft_steps), r.ticks, r.mismatches);
 }
 
 // the block pressed by two hands at once (a scene's devices:, the second 12 mm beside the
@@ -488,7 +509,7 @@ TEST(SoftHaptics, ACorruptOrCutSoftRecordingIsALocatedErrorOrTruncated) {
   std::string image(1, 'F');
   image.append(reinterpret_cast<const char*>(&f.tick), 8);
   image.append(reinterpret_cast<const char*>(&f.channel), 4);
-  image.append(reinterpret_cast<const char*>(&f.step), 8);
+  image.append(reinterpret_cast<const char*>(&f.publication), 8);
   const std::size_t at = bytes.find(image);
   ASSERT_NE(at, std::string::npos);
   const auto write_changed = [&](std::size_t offset, const std::string& with) {
@@ -502,7 +523,7 @@ TEST(SoftHaptics, ACorruptOrCutSoftRecordingIsALocatedErrorOrTruncated) {
   };
   const std::string byte = "byte " + std::to_string(at);
   expect_refused_at(write_changed(9, std::string(4, '\xff')), byte);  // its channel
-  expect_refused_at(write_changed(13, std::string(8, '\0')), byte);   // its step, gone back
+  expect_refused_at(write_changed(13, std::string(8, '\0')), byte);   // its publication, gone back
   expect_refused_at(write_changed(0, "Q"), byte);                     // its tag
 
   // cut anywhere (as a kill cuts it): what is left replays, the rest is not compared

@@ -308,8 +308,8 @@ void HapticLoop::record_stage(const TickData& k) noexcept {
   r.poses_step = bodies_.poses_step();
   r.flags = k.flags;
   // the soft surfaces it held, where they changed (before the tick: never cut from it)
-  soft_.for_each_unrecorded([&](std::uint32_t channel, std::uint64_t step) {
-    recorder_->push_surface({r.tick, channel, step});
+  soft_.for_each_unrecorded([&](std::uint32_t channel, std::uint64_t publication) {
+    recorder_->push_surface({r.tick, channel, publication});
   });
   recorder_->push_tick(r);
 }

@@ -6,7 +6,8 @@
 // (u32 each) and run_id (u64) after physics, for a run of several hands (one file each);
 // version 4 the soft bodies' orderings: 'S' gains the tick of the hand state its soft step
 // read (u64 state_tick after impulses_tick), and 'F' records (u64 tick, u32 channel, u64
-// step) say from which tick on the hand held which soft step's surface of a channel. An
+// publication) say from which tick on the hand held which published surface of a channel
+// (the channel's publications counted, one per step of its body; 0: the rest surface). An
 // 'F' record is written before the tick record it belongs to. Version 1 to 3 files read
 // unchanged (hand 0 of 1 before 3; no soft steps before 4).
 #include "hapto/engine/haptics/recording.hpp"
@@ -136,7 +137,7 @@ void encode(const SurfaceRecord& r, Bytes& b) {
   b.put('F');
   b.put(r.tick);
   b.put(r.channel);
-  b.put(r.step);
+  b.put(r.publication);
 }
 
 // a device or a FIFO is written in place; a regular file (or a new one) is not
@@ -268,7 +269,7 @@ void Recorder::discard() noexcept {
 namespace {
 
 // a soft surface record after the ones before it: a channel a recording can name, ticks in
-// order, each channel's steps rising (InputError at its byte otherwise)
+// order, each channel's publications rising (InputError at its byte otherwise)
 void check_surface(const std::string& path, std::size_t at, const SurfaceRecord& f,
                    const std::vector<SurfaceRecord>& before, std::vector<std::uint64_t>& last) {
   const std::string field = "byte " + std::to_string(at);
@@ -282,15 +283,15 @@ void check_surface(const std::string& path, std::size_t at, const SurfaceRecord&
                      "soft surface record of tick " + std::to_string(f.tick) + " after tick " +
                          std::to_string(before.back().tick) + " (a corrupt recording)");
   }
-  // (last holds each channel's last step + 1; 0: none yet)
+  // (last holds each channel's last publication + 1; 0: none yet)
   if (last.size() <= f.channel) last.resize(f.channel + 1, 0);
-  if (last[f.channel] > 0 && f.step < last[f.channel]) {
+  if (last[f.channel] > 0 && f.publication < last[f.channel]) {
     throw InputError(path, 0, 0, field,
-                     "soft surface record of channel " + std::to_string(f.channel) + ": step " +
-                         std::to_string(f.step) + " after step " +
+                     "soft surface record of channel " + std::to_string(f.channel) +
+                         ": publication " + std::to_string(f.publication) + " after " +
                          std::to_string(last[f.channel] - 1) + " (a corrupt recording)");
   }
-  last[f.channel] = f.step + 1;
+  last[f.channel] = f.publication + 1;
 }
 
 }  // namespace
@@ -405,7 +406,7 @@ Recording read_recording(const std::string& path) {
       SurfaceRecord f;
       f.tick = r.get<std::uint64_t>();
       f.channel = r.get<std::uint32_t>();
-      f.step = r.get<std::uint64_t>();
+      f.publication = r.get<std::uint64_t>();
       if (r.ok) {
         check_surface(path, start, f, rec.surfaces, surface_step);
         rec.surfaces.push_back(f);

@@ -85,9 +85,11 @@ namespace {
 constexpr std::size_t kHistory = 1u << 12;
 constexpr std::size_t kPoseHistory = 1u << 10;
 
-// a soft body's surface after one of its steps, not handed to a hand yet: the step, the
-// surface and the hand's contact model then
+// a soft body's surface after one of its steps, not handed to a hand yet: its publication
+// on the channel (as the physics thread counts them), the body's step, the surface and the
+// hand's contact model then
 struct QueuedSurface {
+  std::uint64_t publication = 0;
   std::uint64_t step = 0;
   std::vector<Eigen::Vector3d> surface;
   SoftContactModel contact;
@@ -107,10 +109,11 @@ struct ReplayHand {
   std::uint64_t last_tick = 0;   // the tick number last run (0: none)
   std::uint64_t poses_step = 0;  // the step whose poses its mailbox holds
   // soft bodies: the state each tick published (by tick), the next surface record, and per
-  // channel the surfaces queued and the step handed over
+  // channel the surfaces queued, the publications made and the one handed over
   std::vector<HapticState> states;
   std::size_t next_surface = 0;
   std::vector<std::deque<QueuedSurface>> queued;
+  std::vector<std::uint64_t> published;
   std::vector<std::uint64_t> held;
   ReplayHandResult result;
   bool done() const { return next >= rec->ticks.size(); }
@@ -146,8 +149,8 @@ Wait soft_step(SoftReplay& soft, std::vector<ReplayHand>& hands) {
     for (std::size_t c = 0; c < channels.size(); ++c) {
       const auto body = static_cast<std::size_t>(channels[c]->body);
       if (!soft.world->stepped(body)) continue;
-      h.queued[c].push_back({soft.world->body(body).steps(), soft.world->surface_W(body),
-                             soft.world->contact_model(body, i)});
+      h.queued[c].push_back({++h.published[c], soft.world->body(body).steps(),
+                             soft.world->surface_W(body), soft.world->contact_model(body, i)});
     }
   }
   return Wait::kNone;
@@ -162,8 +165,9 @@ Wait hand_surfaces(std::size_t hi, std::vector<ReplayHand>& hands, const TickRec
   const auto& channels = h.loop->exchange().soft;
   const auto corrupt = [&](const SurfaceRecord& f, const std::string& what) {
     return InputError(h.rec->path, 0, 0, "soft",
-                      "tick " + std::to_string(f.tick) + " held step " + std::to_string(f.step) +
-                          " of soft channel " + std::to_string(f.channel) + ", " + what);
+                      "tick " + std::to_string(f.tick) + " held publication " +
+                          std::to_string(f.publication) + " of soft channel " +
+                          std::to_string(f.channel) + ", " + what);
   };
   std::size_t k = h.next_surface;
   for (; k < records.size() && records[k].tick <= r.tick; ++k) {
@@ -172,18 +176,17 @@ Wait hand_surfaces(std::size_t hi, std::vector<ReplayHand>& hands, const TickRec
       throw corrupt(f, "but the scene has " + std::to_string(channels.size()) +
                            " soft bodies felt (a recording of another scene, or corrupt)");
     }
-    const auto body = static_cast<std::size_t>(channels[f.channel]->body);
-    while (soft.world->body(body).steps() < f.step) {
+    while (h.published[f.channel] < f.publication) {
       const Wait w = soft_step(soft, hands);
       if (w != Wait::kNone) return w;
     }
   }
   for (; h.next_surface < k; ++h.next_surface) {
     const SurfaceRecord& f = records[h.next_surface];
-    if (f.step == h.held[f.channel]) continue;
+    if (f.publication == h.held[f.channel]) continue;
     std::deque<QueuedSurface>& q = h.queued[f.channel];
-    while (!q.empty() && q.front().step < f.step) q.pop_front();
-    if (q.empty() || q.front().step != f.step) {
+    while (!q.empty() && q.front().publication < f.publication) q.pop_front();
+    if (q.empty() || q.front().publication != f.publication) {
       throw corrupt(f, "which the soft steps never published (a corrupt recording)");
     }
     SoftSurfaceChannel& channel = *channels[f.channel];
@@ -191,10 +194,11 @@ Wait hand_surfaces(std::size_t hi, std::vector<ReplayHand>& hands, const TickRec
     if (!slot.bvh || !slot.bvh->refit(q.front().surface)) {
       throw corrupt(f, "whose surface does not refit (a corrupt recording)");
     }
-    slot.step = f.step;
+    slot.step = q.front().step;
+    slot.publication = f.publication;
     slot.contact = q.front().contact;
     channel.surfaces.publish();
-    h.held[f.channel] = f.step;
+    h.held[f.channel] = f.publication;
   }
   return Wait::kNone;
 }
@@ -303,6 +307,7 @@ ReplayResult replay_hands(const SceneModel& scene, const std::vector<const Recor
     for (ReplayHand& h : hands) {
       h.states.resize(kHistory);  // (tick 0: the state before any tick)
       h.queued.resize(h.loop->exchange().soft.size());
+      h.published.assign(h.loop->exchange().soft.size(), 0);
       h.held.assign(h.loop->exchange().soft.size(), 0);  // the rest surfaces
     }
   }

@@ -236,6 +236,7 @@ void SoftWorld::publish(HapticExchange& exchange, std::size_t hand) noexcept {
       continue;  // (out of memory: the hand keeps the last surface)
     }
     slot.step = b.body->steps();
+    slot.publication = ++channel->publications;
     slot.contact = hand < kMaxHands ? b.hands[hand].model : SoftContactModel{};
     channel->surfaces.publish();
   }

@@ -38,16 +38,16 @@ class HapticSoft {
   void soften(const HapticWorld& world, ContactForce& contact) const noexcept;
   // the step of the surface the object shows now (0: at rest, or not soft)
   std::uint64_t surface_step(int world_object) const noexcept;
-  // for a recording: f(channel, step) for each channel whose surface held now the
+  // for a recording: f(channel, publication) for each channel whose surface held now the
   // recording has not been told of yet (every one after forget_recorded())
   template <typename F>
   void for_each_unrecorded(F&& f) noexcept {
     for (std::size_t i = 0; i < current_.size(); ++i) {
       Current& c = current_[i];
-      const std::uint64_t step = c.slot ? c.slot->step : 0;
-      if (c.recorded == step) continue;
-      c.recorded = step;
-      f(static_cast<std::uint32_t>(i), step);
+      const std::uint64_t publication = c.slot ? c.slot->publication : 0;
+      if (c.recorded == publication) continue;
+      c.recorded = publication;
+      f(static_cast<std::uint32_t>(i), publication);
     }
   }
   void forget_recorded() noexcept {
@@ -58,7 +58,7 @@ class HapticSoft {
   struct Current {
     SoftSurfaceChannel* channel = nullptr;
     const SoftSurfaceSlot* slot = nullptr;  // held until the next take
-    std::uint64_t recorded = kNotRecorded;  // the step a recording was last told of
+    std::uint64_t recorded = kNotRecorded;  // the publication a recording was last told of
   };
   static constexpr std::uint64_t kNotRecorded = ~std::uint64_t{0};
   static void reseat(const HapticWorld& world, int object, ProxyState& proxy, double tol) noexcept;

@@ -17,7 +17,8 @@
 // read_recordings() reads and checks the whole set.
 //
 // Soft bodies add two more orderings (version 4): which soft step's published surface
-// each tick held (a SurfaceRecord whenever a tick holds a newer one of a channel), and
+// each tick held (a SurfaceRecord, naming the channel's publication, whenever a tick holds
+// a newer one of a channel), and
 // which tick's hand state each physics step's soft step read (StepRecord::state_tick).
 #pragma once
 
@@ -59,11 +60,12 @@ struct StepRecord {
 };
 
 // from this tick on, the hand held the surface of soft channel `channel` (its index in the
-// exchange's soft channels) published after that body's step `step` (v4)
+// exchange's soft channels) of that channel's publication `publication` (one per step of
+// the body; 0: the rest surface) (v4)
 struct SurfaceRecord {
   std::uint64_t tick = 0;
   std::uint32_t channel = 0;
-  std::uint64_t step = 0;
+  std::uint64_t publication = 0;
 };
 
 struct RecordingHeader {

@@ -29,14 +29,16 @@ struct SoftContactModel {
 };
 
 struct SoftSurfaceSlot {
-  std::unique_ptr<MeshBvh> bvh;  // the deformed surface, world frame (deformable)
-  std::uint64_t step = 0;        // the body's steps when published (0: at rest)
+  std::unique_ptr<MeshBvh> bvh;   // the deformed surface, world frame (deformable)
+  std::uint64_t step = 0;         // the body's steps when published (0: at rest)
+  std::uint64_t publication = 0;  // the channel's publications up to this one (0: at rest)
   SoftContactModel contact;
 };
 
 struct SoftSurfaceChannel {
-  int world_object = -1;  // the HapticWorld object the surface stands for
-  int body = -1;          // the body's index in the SoftWorld
+  int world_object = -1;           // the HapticWorld object the surface stands for
+  int body = -1;                   // the body's index in the SoftWorld
+  std::uint64_t publications = 0;  // surfaces published so far (the writer's)
   TripleBuffer<SoftSurfaceSlot> surfaces;
 };
 
