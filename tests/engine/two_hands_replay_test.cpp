@@ -65,9 +65,15 @@ void record_bimanual(const SceneModel& scene, const std::string& path, double se
     return;
   }
   engine.start();
+  // ready: both hands' clocks past `seconds`, as many ticks counted and 2/3 as many
+  // physics steps (a loaded machine misses ticks and drops steps: the clock alone leaves
+  // fewer)
+  const auto ticks = static_cast<std::uint64_t>(seconds * def.haptic.rate_hz);
   EXPECT_TRUE(hapto_test::wait_until([&] {
-    return engine.haptic(0).device_time_now() > seconds &&
-           engine.haptic(1).device_time_now() > seconds;
+    for (std::size_t i = 0; i < 2; ++i)
+      if (engine.haptic(i).device_time_now() <= seconds || engine.haptic(i).ticks_now() <= ticks)
+        return false;
+    return engine.physics_steps_now() > 2 * ticks / 3;
   }));
   engine.stop();
 }
