@@ -137,7 +137,11 @@ Wait soft_step(SoftReplay& soft, std::vector<ReplayHand>& hands) {
     const std::uint64_t t = hands[i].rec->steps[soft.next].state_tick;
     if (t > hands[i].last_tick) return hands[i].done() ? Wait::kPast : Wait::kBlocked;
     if (t + kHistory <= hands[i].last_tick) {
-      throw std::runtime_error("replay: a soft step read a hand state older than the history");
+      throw InputError(hands[i].rec->path, 0, 0, "steps",
+                       "soft step " + std::to_string(soft.next + 1) +
+                           " read the hand state of tick " + std::to_string(t) +
+                           ", older than the " + std::to_string(kHistory) +
+                           " ticks a replay keeps (a corrupt recording)");
     }
     soft.inputs[i] = hands[i].states[t % kHistory];
   }
