@@ -227,7 +227,14 @@ void proxy_step(const HapticWorld& world, const ProxyDef& def, const Eigen::Vect
       if (s.plane_count == 0) break;
       const ConstraintPlane& last = s.planes[static_cast<std::size_t>(s.plane_count - 1)];
       if (world.over_triangle(last.object, last.triangle, p_WP)) break;  // still on its face
-      const WorldHit down = world.cast(p_WP, p_WD);
+      Eigen::Vector3d from = p_WP;
+      WorldHit down = world.cast(from, p_WD);
+      if (!down.hit) {
+        // the slide went under a surface that rose beside it (a concave corner of a
+        // deforming surface): the way from where the proxy started, outside, meets it
+        from = p_WP_start;
+        down = world.cast(from, p_WD);
+      }
       if (!down.hit) {
         // nothing below: it slid off the surface's end, and the hand is free
         p_WP = p_WD;
@@ -238,10 +245,10 @@ void proxy_step(const HapticWorld& world, const ProxyDef& def, const Eigen::Vect
       // (a primitive's surface curves away from every plane: it is always re-seated on)
       const bool on_mesh = world.is_mesh_now(last.object);
       if (on_mesh && down.object == last.object && down.triangle == last.triangle) break;
-      const bool close = down.t * (p_WD - p_WP).norm() <= 4.0 * tol;
+      const bool close = down.t * (p_WD - from).norm() <= 4.0 * tol;
       s.plane_count = 0;
       Eigen::Vector3d n = down.normal;
-      if (n.dot(p_WD - p_WP) > 0.0) n = -n;
+      if (n.dot(p_WD - from) > 0.0) n = -n;
       p_WP = down.point + tol * n;
       s.planes[0] = ConstraintPlane{n, p_WP, down.object, down.triangle};
       s.plane_count = 1;
