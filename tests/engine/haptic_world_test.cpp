@@ -94,6 +94,39 @@ TEST(HapticWorld, AMovedObjectIsMetAsIfItHadBeenBuiltThere) {
   EXPECT_FALSE(moved.contains(1, Eigen::Vector3d(0.05, 0.0, 0.0)));  // where it started
 }
 
+// Properties: a state's revision is its own: two worlds over one model differ, a copy has
+// its original's until either changes, and every change of a pose, a surface, a flag
+// gives a new one (turning on an object already on does not)
+TEST(HapticWorld, EveryChangeOfStateGivesANewRevision) {
+  const auto model = std::make_shared<const HapticModel>(two_objects(0.05));
+  HapticWorld a(model), b(model);
+  EXPECT_NE(a.revision(), b.revision());
+  HapticWorld c = a;
+  EXPECT_EQ(c.revision(), a.revision());
+  std::uint64_t seen = a.revision();
+  const auto changed = [&]() {
+    const bool is_new =
+        a.revision() != seen && a.revision() != b.revision() && a.revision() != c.revision();
+    seen = a.revision();
+    return is_new;
+  };
+  a.set_enabled(0, true);  // (already on)
+  EXPECT_FALSE(changed());
+  a.set_enabled(0, false);
+  EXPECT_TRUE(changed());
+  a.set_movable(1);
+  EXPECT_TRUE(changed());
+  a.set_pose(1, a.pose(1));  // (the same pose: its surface may be another's, so new too)
+  EXPECT_TRUE(changed());
+  const MeshBvh surface(make_icosphere(0.01, 2));
+  a.set_deformed(0, &surface);
+  EXPECT_TRUE(changed());
+  a.set_deformed(0, &surface);  // (held again: it may have been refitted)
+  EXPECT_TRUE(changed());
+  c.set_enabled(0, false);
+  EXPECT_NE(c.revision(), a.revision());
+}
+
 TEST(HapticWorld, AWorldNeedsAModel) {
   EXPECT_THROW(HapticWorld(std::shared_ptr<const HapticModel>()), std::invalid_argument);
 }

@@ -391,6 +391,78 @@ TEST(SphereProxy, NoPopThroughThinPlates) {
   EXPECT_EQ(through, 0);
 }
 
+// a 5 mm sphere proxy pressed in and out of an 82k-triangle sphere and slid over it on a
+// seeded path, once with its kept closest-point query and once with it forgotten before
+// every step
+// Properties: the two proxies agree at every step (to 1 nm, in contact or not), and the
+// kept query answered most steps' first query (the one it is kept for)
+TEST(SphereProxy, TheKeptQueryChangesNothing) {
+  const double R = 0.05, r = 0.005;
+  const HapticWorld w = world_with_mesh(make_icosphere(R, 6));
+  ProxyDef def;
+  def.radius = r;
+  ProxyState kept, fresh;
+  kept.position = fresh.position = Eigen::Vector3d(0, 0, R + 0.01);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> depth(-0.008, 0.004);  // (r = 5 mm: out at < -5 mm)
+  Eigen::Vector3d u(0, 0, 1);
+  double d = 0.0;
+  int differ = 0, answered = 0, touching = 0;
+  for (int k = 0; k < 3000; ++k) {
+    if (k % 100 == 0) d = depth(rng);  // in and out of contact every 0.1 s
+    u = (Eigen::AngleAxisd(2e-3, Eigen::Vector3d(1, 2, 0).normalized()) * u).normalized();
+    const Eigen::Vector3d x = (R - d) * u;
+    const std::uint64_t before = w.revision();
+    const bool was_kept = kept.last_closest.valid && kept.last_closest.p_W == kept.position;
+    proxy_step(w, def, x, kept);
+    if (was_kept) ++answered;
+    fresh.last_closest.valid = false;
+    proxy_step(w, def, x, fresh);
+    EXPECT_EQ(w.revision(), before);
+    if ((kept.position - fresh.position).norm() > 1e-9 || kept.in_contact != fresh.in_contact)
+      ++differ;
+    touching += kept.in_contact ? 1 : 0;
+  }
+  EXPECT_EQ(differ, 0);
+  EXPECT_GT(answered, 2000);
+  EXPECT_GT(touching, 1000);  // (in and out of contact)
+  EXPECT_LT(touching, 2900);
+  RecordProperty("answered", answered);
+  RecordProperty("touching", touching);
+}
+
+// a 5 mm sphere proxy resting on a plate, pressed 2 mm in; the plate is turned off (as a
+// body taken in the hand is) and the hand holds still
+// Properties: the world's revision changes, so the proxy's kept query (the plate, touched)
+// does not answer: it goes to the hand, free; on again, the plate is felt again
+TEST(SphereProxy, ATurnedOffSurfaceIsNotFeltThroughTheKeptQuery) {
+  const double r = 0.005;
+  HapticWorld w = world_with_mesh(make_plate(0.05, 0.0, 4));
+  ProxyDef def;
+  def.radius = r;
+  ProxyState s;
+  s.position = Eigen::Vector3d(0.001, 0.002, 0.02);
+  const Eigen::Vector3d hand(0.001, 0.002, r - 0.002);
+  for (int k = 1; k <= 40; ++k)
+    proxy_step(w, def, s.position + (hand - s.position) * (k / 40.0), s);
+  proxy_step(w, def, hand, s);
+  ASSERT_TRUE(s.in_contact);
+  ASSERT_TRUE(s.last_closest.valid);
+  const std::uint64_t before = w.revision();
+  w.set_enabled(0, false);
+  EXPECT_NE(w.revision(), before);
+  proxy_step(w, def, hand, s);
+  EXPECT_FALSE(s.in_contact);
+  EXPECT_LT((s.position - hand).norm(), 1e-9);
+  // back on, the hand lifted to just above where it was and pressed again
+  w.set_enabled(0, true);
+  s.position = hand + Eigen::Vector3d(0, 0, 0.005);
+  for (int k = 1; k <= 10; ++k)
+    proxy_step(w, def, hand + Eigen::Vector3d(0, 0, 0.005 * (1.0 - k / 10.0)), s);
+  EXPECT_TRUE(s.in_contact);
+  EXPECT_NEAR(s.position.z(), r, 1e-5);
+}
+
 }  // namespace
 }  // namespace hapto::engine
 

@@ -43,6 +43,16 @@ void HapticSoft::push_out(const HapticWorld& world, int object, const Eigen::Vec
   // crossing of the surface is a sweep into it. A sphere (on the surface or not) is pushed
   // out of a surface that came within its radius
   if (radius > 0.0) {
+    // the proxy's own first query of the tick answers this when the nearest surface it
+    // finds is this object's, or there is none (and then none of this object's either)
+    if (world.enabled(object)) {
+      const WorldClosest t = sphere_touching(world, radius, tol, proxy.position, proxy);
+      if (!t.found) return;
+      if (t.object == object) {
+        if (t.distance < radius) proxy.position = t.point + (radius + tol) * t.normal;
+        return;
+      }
+    }
     const WorldClosest c = world.closest_object(object, proxy.position, radius);
     if (c.found && c.distance < radius) proxy.position = c.point + (radius + tol) * c.normal;
     return;

@@ -2,6 +2,7 @@
 #include "hapto/engine/haptics/haptic_world.hpp"
 
 #include <algorithm>
+#include <atomic>
 
 #include "../geometry/world_broadphase.hpp"
 
@@ -10,7 +11,18 @@
 
 namespace hapto::engine {
 
-HapticWorldState::HapticWorldState(const HapticModel& model) {
+namespace {
+
+// revisions are numbered across every world of the process, so no two states share one
+std::atomic<std::uint64_t> next_revision{1};
+
+std::uint64_t fresh_revision() noexcept {
+  return next_revision.fetch_add(1, std::memory_order_relaxed);
+}
+
+}  // namespace
+
+HapticWorldState::HapticWorldState(const HapticModel& model) : revision(fresh_revision()) {
   const auto n = static_cast<std::size_t>(model.object_count());
   X_WO.reserve(n);
   for (int i = 0; i < model.object_count(); ++i) X_WO.push_back(model.start_pose(i));
@@ -39,6 +51,7 @@ HapticWorld::HapticWorld(std::shared_ptr<const HapticModel> model)
 void HapticWorld::set_movable(int object) noexcept {
   if (object < 0 || object >= object_count()) return;
   const auto i = static_cast<std::size_t>(object);
+  if (!state_.movable[i]) state_.revision = fresh_revision();
   state_.movable[i] = 1;
   if (!state_.culled[i]) return;
   state_.culled[i] = 0;
@@ -70,6 +83,7 @@ bool HapticWorld::candidates(const Eigen::Vector3d& lo, const Eigen::Vector3d& h
 void HapticWorld::set_pose(int object, const Eigen::Isometry3d& X_WO) noexcept {
   if (object < 0 || object >= object_count()) return;
   set_movable(object);  // its box in the broadphase no longer holds
+  state_.revision = fresh_revision();
   const auto i = static_cast<std::size_t>(object);
   state_.X_WO[i] = X_WO;
   if (model_->is_mesh(object)) state_.X_MW[i] = X_WO.inverse();
@@ -78,6 +92,7 @@ void HapticWorld::set_pose(int object, const Eigen::Isometry3d& X_WO) noexcept {
 void HapticWorld::set_deformed(int object, const MeshBvh* surface_W) noexcept {
   if (object < 0 || object >= object_count()) return;
   set_movable(object);
+  state_.revision = fresh_revision();  // (a surface held again may have been refitted)
   state_.deformed[static_cast<std::size_t>(object)] = surface_W;
 }
 
@@ -100,7 +115,10 @@ const Eigen::Isometry3d& HapticWorld::X_MW(int object) const noexcept {
 
 void HapticWorld::set_enabled(int object, bool enabled) noexcept {
   if (object < 0 || object >= object_count()) return;
-  state_.enabled[static_cast<std::size_t>(object)] = enabled ? 1 : 0;
+  const char now = enabled ? 1 : 0;
+  if (state_.enabled[static_cast<std::size_t>(object)] == now) return;
+  state_.revision = fresh_revision();
+  state_.enabled[static_cast<std::size_t>(object)] = now;
 }
 
 bool HapticWorld::contains(int object, const Eigen::Vector3d& p_W) const noexcept {

@@ -61,6 +61,29 @@ bool project_subset(const Eigen::Vector3d& goal, const ConstraintPlane* planes, 
   return true;
 }
 
+// world.closest(p_W, radius), from the memo when it holds the same query, or one reaching
+// farther, at the same point of the same world revision (the nearest point within the
+// farther reach is the nearest within `radius` when it lies inside it, and there is none
+// otherwise); a new query reaches `memo_radius` (>= radius) and is kept
+WorldClosest closest_memo(const HapticWorld& world, ClosestMemo& memo, const Eigen::Vector3d& p_W,
+                          double radius, double memo_radius) {
+  if (!(memo.valid && memo.world_revision == world.revision() && memo.p_W == p_W &&
+        memo.radius >= radius)) {
+    memo.result = world.closest(p_W, memo_radius);
+    memo.valid = true;
+    memo.world_revision = world.revision();
+    memo.p_W = p_W;
+    memo.radius = memo_radius;
+  }
+  if (memo.result.found && memo.result.distance < radius) return memo.result;
+  WorldClosest none;  // (as world.closest answers when nothing is within the radius)
+  none.distance = radius;
+  return none;
+}
+
+// the radius of the sphere proxy's "already touching" query: 2 % of the radius beyond it
+double touching_radius(double r, double tol) { return r + std::max(2.0 * tol, 0.02 * r); }
+
 // the constraint plane on the centre of a sphere of radius r touching at c
 ConstraintPlane sphere_plane(const WorldClosest& c, double r, double tol) {
   ConstraintPlane plane;
@@ -74,7 +97,7 @@ ConstraintPlane sphere_plane(const WorldClosest& c, double r, double tol) {
 // sweep a sphere's centre from p_WP towards p_WT: false when nothing is met (stop =
 // p_WT, or as far as max_samples allow); true with the last free position and the
 // contact there
-bool sweep_sphere(const HapticWorld& world, const ProxyDef& def, double tol,
+bool sweep_sphere(const HapticWorld& world, const ProxyDef& def, double tol, ClosestMemo& memo,
                   const Eigen::Vector3d& p_WP, const Eigen::Vector3d& p_WT, Eigen::Vector3d& stop,
                   WorldClosest& contact) {
   const double r = def.radius;
@@ -86,7 +109,9 @@ bool sweep_sphere(const HapticWorld& world, const ProxyDef& def, double tol,
   Eigen::Vector3d free = p_WP;
   for (int k = 1; k <= n; ++k) {
     const Eigen::Vector3d q = p_WP + d * (std::min(reach, k * step) / len);
-    const WorldClosest c = world.closest(q, r);
+    // (reaching as far as the next tick's touching query, which starts where the sweep
+    // ended: that query is then this one's answer)
+    const WorldClosest c = closest_memo(world, memo, q, r, touching_radius(r, tol));
     // a one-sided face the sphere is leaving (moving along its front normal) does not
     // hold it: that is the sphere coming out through it from behind
     if (c.found && !world.material(c.object).two_sided && c.normal.dot(d) > 0.0) {
@@ -103,7 +128,7 @@ bool sweep_sphere(const HapticWorld& world, const ProxyDef& def, double tol,
     // (free lies at most a step beyond r from the surface: query that far)
     const double qr = r + step + 4.0 * tol;
     Eigen::Vector3d lo = free, hi = q;
-    WorldClosest c_lo = world.closest(lo, qr);
+    WorldClosest c_lo = closest_memo(world, memo, lo, qr, qr);
     double f_lo = c_lo.distance - (r + tol);
     // the values interpolated, Illinois-weighted (f_lo itself is the stopping test)
     double w_lo = f_lo, w_hi = c.distance - (r + tol);
@@ -111,7 +136,7 @@ bool sweep_sphere(const HapticWorld& world, const ProxyDef& def, double tol,
     for (int it = 0; it < 8 && f_lo > tol; ++it) {
       const double t = w_lo / (w_lo - w_hi);
       const Eigen::Vector3d mid = lo + t * (hi - lo);
-      const WorldClosest cm = world.closest(mid, qr);
+      const WorldClosest cm = closest_memo(world, memo, mid, qr, qr);
       const double f = cm.distance - (r + tol);
       if (f >= 0.0) {
         lo = mid;
@@ -141,8 +166,8 @@ void sphere_step(const HapticWorld& world, const ProxyDef& def, const Eigen::Vec
   // of the radius out, since a sphere that slid along a tangent plane of a convex surface
   // last tick is a little off it now (by slide^2 / 2R), and finding that surface again by
   // a sweep and a regula falsi costs ten closest-point queries instead of one
-  const WorldClosest touching =
-      world.closest(p_WP, def.radius + std::max(2.0 * tol, 0.02 * def.radius));
+  // (usually the last query of the sweep that ended there last tick, kept)
+  const WorldClosest touching = sphere_touching(world, def.radius, tol, p_WP, s);
   const bool leaving = touching.found && !world.material(touching.object).two_sided &&
                        touching.normal.dot(p_WD - p_WP) > 0.0;
   if (touching.found && !leaving)
@@ -153,7 +178,7 @@ void sphere_step(const HapticWorld& world, const ProxyDef& def, const Eigen::Vec
     if ((p_WT - p_WP).norm() <= 0.1 * tol) break;
     WorldClosest c;
     Eigen::Vector3d stop;
-    const bool hit = sweep_sphere(world, def, tol, p_WP, p_WT, stop, c);
+    const bool hit = sweep_sphere(world, def, tol, s.last_closest, p_WP, p_WT, stop, c);
     p_WP = stop;
     if (!hit) break;
     if (s.plane_count == 3) {
@@ -167,6 +192,12 @@ void sphere_step(const HapticWorld& world, const ProxyDef& def, const Eigen::Vec
 }
 
 }  // namespace
+
+WorldClosest sphere_touching(const HapticWorld& world, double r, double tol,
+                             const Eigen::Vector3d& p_W, ProxyState& state) noexcept {
+  const double reach = touching_radius(r, tol);
+  return closest_memo(world, state.last_closest, p_W, reach, reach);
+}
 
 Eigen::Vector3d project_onto_constraints(const Eigen::Vector3d& goal, const ConstraintPlane* planes,
                                          int count) noexcept {

@@ -63,6 +63,10 @@ struct HapticWorldState {
       return *this;
     }
   } always;
+  // a number no other state of any world has had: new at construction and with every
+  // change of a pose, a surface, a movable or enabled flag; a copy keeps it while it is
+  // the same state. Queries are pure functions of it (and of their arguments)
+  std::uint64_t revision = 0;
 
   // every object where the model starts it, felt, static
   explicit HapticWorldState(const HapticModel& model);
@@ -132,6 +136,7 @@ class HapticWorld {
   const HapticModel& model() const noexcept { return *model_; }
   const std::shared_ptr<const HapticModel>& shared_model() const noexcept { return model_; }
   const HapticWorldState& state() const noexcept { return state_; }
+  std::uint64_t revision() const noexcept { return state_.revision; }
   // the model's, for short
   const Material& material(int object) const noexcept { return model_->material(object); }
   const std::vector<WallDef>& walls() const noexcept { return model_->walls(); }

@@ -36,14 +36,25 @@ struct ConstraintPlane {
   std::uint32_t triangle = 0;  // meshes: for force shading
 };
 
+// the sphere proxy's last closest-point query: the next tick's first query is usually at
+// the same point, of the same world revision, and is answered from it
+struct ClosestMemo {
+  bool valid = false;
+  std::uint64_t world_revision = 0;
+  Eigen::Vector3d p_W = Eigen::Vector3d::Zero();
+  double radius = 0.0;
+  WorldClosest result;
+};
+
 struct ProxyState {
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  // proxy p_WP [m]
   std::array<ConstraintPlane, 3> planes;
   int plane_count = 0;  // constraints active at the end of the last step
   bool in_contact = false;
-  bool sticking = false;  // held by friction this tick
-  bool sliding = false;   // slid on the dynamic cone this tick
-  int iterations = 0;     // sweeps used by the last step
+  bool sticking = false;     // held by friction this tick
+  bool sliding = false;      // slid on the dynamic cone this tick
+  int iterations = 0;        // sweeps used by the last step
+  ClosestMemo last_closest;  // sphere proxy: its last closest-point query
 };
 
 // the force to display and its parts, world frame
@@ -58,6 +69,12 @@ struct ContactForce {
 // move the proxy towards the device position p_WD (world frame)
 void proxy_step(const HapticWorld& world, const ProxyDef& def, const Eigen::Vector3d& p_WD,
                 ProxyState& state) noexcept;
+
+// what a sphere proxy of radius r at p_W touches: the nearest surface point within its
+// reach (r, and 2 % of r or 2 tolerances beyond), the query proxy_step() starts with; kept
+// in the state, so that query at the same point of the same world is answered from it
+WorldClosest sphere_touching(const HapticWorld& world, double r, double tol,
+                             const Eigen::Vector3d& p_W, ProxyState& state) noexcept;
 
 // F = K (p_WP - p_WD) - B v_n in contact (damping along the normal only), friction and
 // force shading applied; plus every wall's -K d - B v_n
