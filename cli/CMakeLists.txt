@@ -27,6 +27,7 @@ add_library(hapto_cli STATIC
   run_command.cpp
   run_trace.cpp
   scene_commands.cpp
+  palpate_command.cpp
   soft_command.cpp
   touch_command.cpp
   view_command.cpp

@@ -15,6 +15,7 @@
 #include "cli/device_commands.hpp"
 #include "cli/eval_commands.hpp"
 #include "cli/evaluate_command.hpp"
+#include "cli/palpate_command.hpp"
 #include "cli/passivity_command.hpp"
 #include "cli/run_command.hpp"
 #include "cli/scene_commands.hpp"
@@ -48,6 +49,8 @@ const char* kUsage =
     "  soft beam|indent|patch   the soft-body FEM against elasticity theory: a cantilever,\n"
     "                  Hertz indentation, the patch test and rigid rotation (--json);\n"
     "                  soft convergence: the beam's error against the cell size, plotted\n"
+    "  palpate SCENE --object NAME   press a soft organ on a grid: a force map (PNG, CSV)\n"
+    "                  and its stiffest point, where a stiff inclusion lies\n"
     "\n"
     "Every command takes --help; commands that report figures take --json.\n";
 
@@ -75,6 +78,7 @@ int run_command(const std::vector<std::string>& words) {
     if (words[0] == "capture") return hapto::cli::run_capture_command(rest);
     if (words[0] == "view") return hapto::cli::run_view_command(rest);
     if (words[0] == "soft") return hapto::cli::run_soft_command(rest);
+    if (words[0] == "palpate") return hapto::cli::run_palpate_command(rest);
     std::cerr << "hapto: unknown command '" << words[0] << "'\n\n" << kUsage;
     return 2;
   } catch (const hapto::cli::UsageError& e) {

@@ -47,8 +47,7 @@ hapto_example(custom_device hapto::engine hapto::device)
 add_test(NAME Example.CustomDevice COMMAND example_custom_device)
 
 hapto_example(palpation hapto::engine hapto::device)
-add_test(NAME Example.Palpation COMMAND example_palpation ${scene_dir}/palpation.yaml
-                                        ${CMAKE_CURRENT_BINARY_DIR}/force_depth.csv)
+add_test(NAME Example.Palpation COMMAND example_palpation ${scene_dir}/palpation.yaml)
 
 hapto_example(capture hapto::view hapto::engine hapto::device)
 add_test(NAME Example.Capture COMMAND example_capture ${scene_dir}/default.yaml

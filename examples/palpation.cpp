@@ -1,68 +1,105 @@
-// palpation.cpp: press into the organ mesh and report the force-depth curve.
+// palpation.cpp: feel a tumour in soft tissue.
 //
-// The palpation scene's dense organ (327,680 triangles) is pressed straight down at its
-// top by a slow hand. Each millisecond the program reads the contact depth (how far the
-// device is below the proxy, along the contact normal) and the force on the hand; it
-// writes the curve as CSV and checks that the tissue feels like its law: F = K d + B v
-// (K and B as in the scene; v the pressing speed along the normal), within 2%.
+// The palpation scene's liver lobe is soft (E = 5 kPa, a co-rotational FEM stepped on the
+// physics side) with a tumour ten times stiffer 1 cm under its surface. A scripted hand
+// on the simulated delta presses a fingertip (a 6 mm sphere proxy) 5 mm into the lobe
+// twice, through the real haptic loop in virtual time: over the tumour, then as far to
+// the side. Each press is held until the tissue settles; the program prints the force on
+// the hand at each and checks that the tumour pushes back harder.
 //
-//   palpation [SCENE] [CSV]   (default: HAPTO_SCENE_DIR/palpation.yaml, force_depth.csv)
-#include <cmath>
+//   palpation [SCENE]   (default: HAPTO_SCENE_DIR/palpation.yaml)
+//
+// `hapto palpate SCENE --object liver` scans the whole lobe this way (docs/soft.md).
+#include <algorithm>
 #include <cstdio>
+#include <memory>
+#include <stdexcept>
 #include <string>
 
+#include "hapto/device/kinematic_device.hpp"
 #include "hapto/device/model/model_io.hpp"
 #include "hapto/device/sim/sim_device.hpp"
+#include "hapto/engine/haptics/haptic_world.hpp"
 #include "hapto/engine/runtime/engine.hpp"
+#include "hapto/engine/scene/soft_object_def.hpp"
+
+using namespace hapto;
+
+namespace {
+
+// world -> the device's frame, through the scene's workspace map
+Eigen::Vector3d to_device(const engine::WorkspaceMap& m, const Eigen::Vector3d& p_W) {
+  return m.rotation.transpose() * (p_W - m.offset) / m.scale;
+}
+
+// the hand's target: above `a` until t0, down to `b` over 0.3 s, held
+struct Press {
+  Eigen::Vector3d above_W, pressed_W;
+  double t0 = 0.0;
+  Eigen::Vector3d at(double t) const {
+    const double s = std::clamp((t - t0) / 0.3, 0.0, 1.0);
+    return above_W + (pressed_W - above_W) * (s * s * (3.0 - 2.0 * s));
+  }
+};
+
+// the normal force on the hand after pressing `depth` into the top at (x, y) and holding
+double press_at(const engine::SceneModel& scene, double x, double y, double depth) {
+  const engine::WorkspaceMap ws = scene.def.workspace;
+  // the lobe's top there (its rest surface, straight down), and the fingertip's radius
+  const engine::WorldHit hit = engine::HapticWorld(scene.haptic_model)
+                                   .cast(Eigen::Vector3d(x, y, 0.1), Eigen::Vector3d(x, y, -0.1));
+  if (!hit.hit) throw std::runtime_error("nothing under the hand");
+  const double top = hit.point.z(), r = 0.006;
+  auto press = std::make_shared<Press>();
+  press->above_W = Eigen::Vector3d(x, y, top + r + 0.01);
+  press->pressed_W = Eigen::Vector3d(x, y, top + r - depth);
+  press->t0 = 0.6;  // the tissue settles under gravity first
+  device::SimDef sd;
+  sd.virtual_time = true;
+  sd.start_position = to_device(ws, press->above_W);
+  device::SimDevice joints(device::default_device_model(), sd);
+  joints.open();
+  device::HandDef hand;  // a firm grip that holds the depth against the tissue
+  hand.active = true;
+  hand.stiffness_n_per_m = 10000.0;
+  hand.damping_n_s_per_m = 300.0;
+  hand.wrist = [](double) { return Eigen::Vector3d::Zero().eval(); };
+  hand.target = [press, ws](double t, Eigen::Vector3d& p_D, Eigen::Vector3d& v_D) {
+    p_D = to_device(ws, press->at(t));
+    v_D = ws.rotation.transpose() * (press->at(t + 1e-4) - press->at(t)) / (1e-4 * ws.scale);
+  };
+  joints.set_hand(hand);
+
+  engine::EngineDef def = engine::engine_def_for(scene);
+  def.frame_rate_hz = 0.0;
+  def.haptic.proxy.radius = r;
+  device::KinematicDevice dev(joints, engine::kinematic_def_of(def.haptic));
+  engine::Engine eng(scene, dev, def);
+  eng.run_for(1.3);  // settle, press, hold
+  double force = 0.0;
+  for (int k = 0; k < 100; ++k) {  // the mean over the hold's last 0.1 s
+    eng.run_for(1e-3);
+    force += eng.haptic().state().force_W.z() / 100.0;
+  }
+  return force;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
-  using namespace hapto;
   const std::string path = argc > 1 ? argv[1] : HAPTO_SCENE_DIR "/palpation.yaml";
-  const std::string csv = argc > 2 ? argv[2] : "force_depth.csv";
   try {
     const engine::SceneModel scene = engine::load_scene(path);
-    // a hand that presses 3 cm down over 3 s from the workspace centre, then holds
-    device::SimDevice dev(device::default_device_model());
-    dev.open();
-    device::HandDef hand;
-    hand.active = true;
-    const Eigen::Vector3d c = dev.model().workspace.centre;
-    hand.target = [c](double t, Eigen::Vector3d& p, Eigen::Vector3d& v) {
-      const double s = std::min(t, 3.0);
-      p = c + Eigen::Vector3d(0, 0, -0.01 * s);
-      v = Eigen::Vector3d(0, 0, t < 3.0 ? -0.01 : 0.0);
-    };
-    dev.set_hand(hand);
-    engine::Engine eng(scene, dev, engine::engine_def_for(scene));
-    const double K = scene.def.objects[0].material.stiffness_n_per_m;
-    const double B = scene.def.objects[0].material.damping_n_s_per_m;
-
-    // the curve: depth along the contact normal against the normal force
-    std::FILE* out = std::fopen(csv.c_str(), "w");
-    if (!out) throw std::runtime_error(csv + ": cannot write");
-    std::fprintf(out, "t_s,depth_m,force_n\n");
-    double worst = 0.0, max_depth = 0.0;
-    int points = 0;
-    for (int k = 0; k < 3500; ++k) {
-      eng.run_for(1e-3);
-      const engine::HapticState& s = eng.haptic().state();
-      if (!s.in_contact || s.t < 0.6) continue;  // (forces fade in over the first 0.5 s)
-      const Eigen::Vector3d d = s.proxy_W - s.tool_W;
-      const double depth = d.norm();
-      const double force = s.force_W.norm();
-      std::fprintf(out, "%.4f,%.6f,%.5f\n", s.t, depth, force);
-      ++points;
-      max_depth = std::max(max_depth, depth);
-      // the tissue's law, where the depth is well above the proxy's tolerance
-      const double law = K * depth - B * s.tool_v_W.dot(d / depth);
-      if (depth > 1e-3) worst = std::max(worst, std::abs(force - law) / law);
-    }
-    std::fclose(out);
+    const engine::SoftInclusionDef& tumour = scene.def.objects[0].soft->inclusions.at(0);
+    const Eigen::Vector3d c = tumour.centre_m;
+    const double over = press_at(scene, c.x(), c.y(), 0.005);
+    const double beside = press_at(scene, c.x() - 0.025, c.y(), 0.005);
     std::printf(
-        "%d points to %s; depth up to %.1f mm; force within %.2f%% of K d + B v (K = %.0f "
-        "N/m, B = %.1f N s/m)\n",
-        points, csv.c_str(), 1e3 * max_depth, 100.0 * worst, K, B);
-    return points > 1000 && max_depth > 0.008 && worst < 0.02 ? 0 : 1;
+        "5 mm into the liver: %.3f N over the tumour (E %.0f kPa, at [%.0f, %.0f, %.0f] mm), "
+        "%.3f N 25 mm beside it: %.0f %% harder\n",
+        over, 1e-3 * tumour.youngs_modulus_pa, 1e3 * c.x(), 1e3 * c.y(), 1e3 * c.z(), beside,
+        100.0 * (over / beside - 1.0));
+    return over > 1.1 * beside ? 0 : 1;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "palpation: %s\n", e.what());
     return 2;

@@ -7,6 +7,8 @@ hapto_library(lab
   src/eval_force.cpp
   src/eval_gravity.cpp
   src/eval_rig.cpp
+  src/palpation.cpp
+  src/palpation_files.cpp
   src/passivity_device.cpp
   src/passivity_exact.cpp
   src/passivity_ideal.cpp

@@ -88,7 +88,10 @@ else
   # at four depths and the slide compared with the plain coupling (8 s each in the normal
   # pass; the dented-surface and fingertip-slide tests run the same coupling here), and the
   # soft stability sweeps (15-30 s each in the normal pass, 4.5 s of delta and FEM a run;
-  # the soft-haptics tests run the same loop and coupling here)
+  # the soft-haptics tests run the same loop and coupling here), and the palpation scans,
+  # the 3 x 3 command test's and the example's presses (1-3 minutes each in the normal
+  # pass: up to 130 presses, 7,000 soft steps; the refusals run here, and the
+  # soft-haptics tests the same loop and coupling)
   ctest --output-on-failure -j"$jobs" \
-        -E "Outputs\\.EveryReport|DeviceSafety\\.EveryAcceptedDeviceModel|PassivityScene\\.WallScene|SoftHertz|SoftHaptics\\.HeldAtADepth|SoftHaptics\\.ASlowSlide|SoftStability|Example\\.Assembly|View\\.ThePointer|View\\.ATake|View\\.BothDevices|install_|HapticTick|AllocateNothing|Experiment|GravityCompensation|EnergyBalance|MainJob|Robustness|AssimpTestModels|Million|RealTime|ThreadKeeps|GraspedBodyEnergy|PassivityDevice\\.DeltaAxes|SerialLink|HaptoRunDrives|Cli\\.Capture|CapturePhysics|Cli\\.Eval"
+        -E "PalpationFinds|PalpateCommand\\.Writes|Example\\.Palpation|Outputs\\.EveryReport|DeviceSafety\\.EveryAcceptedDeviceModel|PassivityScene\\.WallScene|SoftHertz|SoftHaptics\\.HeldAtADepth|SoftHaptics\\.ASlowSlide|SoftStability|Example\\.Assembly|View\\.ThePointer|View\\.ATake|View\\.BothDevices|install_|HapticTick|AllocateNothing|Experiment|GravityCompensation|EnergyBalance|MainJob|Robustness|AssimpTestModels|Million|RealTime|ThreadKeeps|GraspedBodyEnergy|PassivityDevice\\.DeltaAxes|SerialLink|HaptoRunDrives|Cli\\.Capture|CapturePhysics|Cli\\.Eval"
 fi

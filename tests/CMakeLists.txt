@@ -4,15 +4,21 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# hapto_test(NAME MODULE SOURCES...): a test program of one module (a hapto:: target)
+# hapto_test(NAME MODULE SOURCES... [COST C]): a test program of one module (a hapto::
+# target); COST: ctest starts its tests before cheaper ones (long scans first, so that -j2
+# runs the short tests beside them instead of after)
 function(hapto_test name module)
-  add_executable(${name} ${ARGN})
+  cmake_parse_arguments(PARSE_ARGV 2 arg "" "COST" "")
+  if(NOT arg_COST)
+    set(arg_COST 0)
+  endif()
+  add_executable(${name} ${arg_UNPARSED_ARGUMENTS})
   target_link_libraries(${name} PRIVATE ${module} GTest::gtest GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})  # tests/*.hpp helpers
   target_compile_definitions(${name} PRIVATE HAPTO_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                              HAPTO_BINARY_DIR="${PROJECT_BINARY_DIR}")
   hapto_warnings(${name})
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES COST ${arg_COST})
 endfunction()
 
 hapto_test(core_tests hapto::core core/errors_test.cpp core/input_file_test.cpp
@@ -37,6 +43,9 @@ hapto_test(lab_tests hapto::lab
   lab/touch_test.cpp
   lab/plot_test.cpp)
 # the virtual-wall passivity bench (its own program: its sweeps run long)
+# the palpation scans (each seeded placement a scan of its own, 2-4 minutes each here)
+hapto_test(palpation_tests hapto::lab lab/palpation_test.cpp COST 1000)
+
 hapto_test(passivity_tests hapto::lab lab/passivity_test.cpp lab/passivity_ideal_test.cpp
            lab/passivity_one_dof_test.cpp)
 
@@ -50,6 +59,7 @@ hapto_test(cli_tests hapto_cli
   cli/ideal_device_test.cpp
   cli/input_files_test.cpp
   cli/outputs_test.cpp
+  cli/palpate_command_test.cpp
   cli/run_test.cpp
   cli/scene_check_test.cpp
   cli/soft_command_test.cpp)

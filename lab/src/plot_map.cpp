@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 #include "plot_internal.hpp"
@@ -40,6 +41,30 @@ double value_limit(const MapDef& def) {
   return limit > 0.0 ? limit : 1.0;
 }
 
+Rgb colour_of(const MapDef& def, double v, double limit) {
+  return def.colours == MapColours::sequential ? sequential_colour(v, limit, def.value_floor)
+                                               : diverging_colour(v, limit);
+}
+
+std::string band_value(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.3g", v);
+  return text;
+}
+
+// the colour bands, highest first, each swatch in its middle's colour
+void add_scale(const MapDef& def, std::vector<detail::LegendEntry>& legend) {
+  if (def.scale_bands <= 0) return;
+  const double limit = value_limit(def);
+  const double lo = def.colours == MapColours::sequential ? def.value_floor : -limit;
+  const double band = (limit - lo) / def.scale_bands;
+  for (int k = def.scale_bands - 1; k >= 0; --k) {
+    const double a = lo + k * band, b = a + band;
+    legend.push_back({band_value(a) + " - " + band_value(b) + " " + def.scale_unit,
+                      colour_of(def, 0.5 * (a + b), limit), false, true});
+  }
+}
+
 struct MapChart {
   detail::Chart chart;
   double dx = 1, dy = 1;
@@ -73,6 +98,7 @@ MapChart map_chart(const MapDef& def) {
   c.x = {def.x.front() - 0.5 * m.dx, def.x.back() + 0.5 * m.dx};
   c.y = {def.y.front() - 0.5 * m.dy, def.y.back() + 0.5 * m.dy};
   for (const Series& s : def.overlay) c.legend.push_back({s.label, s.colour, s.dashed, false});
+  add_scale(def, c.legend);
   c.avoid = def.overlay;
   c.translucent_grid = true;
   return m;
@@ -92,7 +118,7 @@ detail::Painter cell_painter(const MapDef& def) {
         const PixelPos a = f.to_pixel(def.x[ix] - hx, def.y[iy] + hy);
         const PixelPos b = f.to_pixel(def.x[ix] + hx, def.y[iy] - hy);
         cairo_rectangle(cr, a.x + 0.5, a.y + 0.5, b.x - a.x, b.y - a.y);
-        detail::set_colour(cr, diverging_colour(v, limit));
+        detail::set_colour(cr, colour_of(def, v, limit));
         cairo_fill(cr);
       }
     }
@@ -111,6 +137,14 @@ Rgb diverging_colour(double v, double limit) {
   // towards a strong blue (33, 102, 172) or red (178, 24, 43)
   return v < 0.0 ? Rgb{mix(255, 33, t), mix(255, 102, t), mix(255, 172, t)}
                  : Rgb{mix(255, 178, t), mix(255, 24, t), mix(255, 43, t)};
+}
+
+Rgb sequential_colour(double v, double limit, double floor) {
+  if (std::isnan(v)) return kWhite;
+  const double t = std::clamp((v - floor) / std::max(limit - floor, 1e-300), 0.0, 1.0);
+  // pale yellow (255, 255, 204), orange (253, 141, 60), dark red (128, 0, 38)
+  if (t < 0.5) return Rgb{mix(255, 253, 2 * t), mix(255, 141, 2 * t), mix(204, 60, 2 * t)};
+  return Rgb{mix(253, 128, 2 * t - 1), mix(141, 0, 2 * t - 1), mix(60, 38, 2 * t - 1)};
 }
 
 Image render_map(const MapDef& def) {

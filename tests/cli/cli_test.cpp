@@ -173,7 +173,8 @@ TEST(Cli, TouchJsonHasTheStableKeys) {
 }
 
 TEST(Cli, SceneCheckReportsWhatItWouldLoad) {
-  for (const char* name : {"default", "palpation", "peg_in_hole", "wall", "thin_shell"}) {
+  for (const char* name :
+       {"default", "palpation", "dense_organ", "peg_in_hole", "wall", "thin_shell"}) {
     const Result r =
         run(std::string("scene check --json ") + HAPTO_SOURCE_DIR + "/scenes/" + name + ".yaml");
     EXPECT_EQ(r.status, 0) << name << "\n" << r.out;

@@ -51,8 +51,8 @@ TEST(Scenes, DefaultIsASmallMedicalScene) {
   EXPECT_EQ(h.object, m.objects[0].world_index);
 }
 
-TEST(Scenes, PalpationHasADenseOrgan) {
-  const SceneModel m = load_scene(scene_path("palpation"));
+TEST(Scenes, DenseOrganHasADenseOrgan) {
+  const SceneModel m = load_scene(scene_path("dense_organ"));
   EXPECT_GE(m.objects[0].triangles, 200000u);
   EXPECT_GT(object(m.def, "liver").material.static_friction, 0.0);
   EXPECT_EQ(object(m.def, "liver").display.decimate_to, 20000);

@@ -721,6 +721,43 @@ TEST_F(PlotFiles, MapWritesCellsAndSvg) {
   expect_throws_invalid([&] { render_map(def); }, "y must be evenly spaced");
 }
 
+// a force map: sequential colours from the floor (pale) to the limit (dark), each darker than
+// the last, and the scale's bands in the legend, one swatch each in its band's colour
+TEST_F(PlotFiles, SequentialMapDarkensWithTheValueAndShowsItsScale) {
+  const auto darkness = [](Rgb c) { return 765 - c.r - c.g - c.b; };
+  for (double v = 0.2; v <= 1.0; v += 0.1) {
+    EXPECT_GT(darkness(sequential_colour(v + 0.1, 1.1, 0.2)),
+              darkness(sequential_colour(v, 1.1, 0.2)))
+        << v;
+  }
+  EXPECT_EQ(sequential_colour(0.0, 1.1, 0.2).r, sequential_colour(0.2, 1.1, 0.2).r);  // clamped
+  MapDef def;
+  def.title = "force";
+  def.x = {0, 1, 2};
+  def.y = {0, 1};
+  def.value = {0.2, 0.5, 1.1, 0.2, 0.5, kNaN};
+  def.colours = MapColours::sequential;
+  def.value_floor = 0.2;
+  def.value_limit = 1.1;
+  def.scale_bands = 3;
+  def.scale_unit = "N";
+  write_map_png(at("force.png"), def);
+  EXPECT_NO_THROW(parse_xml(slurp(at("force.svg"))));
+  const Image img = read_png(at("force.png"));
+  // the stiffest cell, and the bands' swatches (0.2 - 0.5, 0.5 - 0.8, 0.8 - 1.1 N, each in
+  // its middle's colour, which no cell has)
+  int darkest = 0;
+  std::vector<int> swatch(3, 0);
+  for (std::size_t i = 0; i + 2 < img.rgb.size(); i += 3) {
+    const Rgb c{img.rgb[i], img.rgb[i + 1], img.rgb[i + 2]};
+    darkest += near(c, sequential_colour(1.1, 1.1, 0.2), 1);
+    for (int k = 0; k < 3; ++k)
+      swatch[k] += near(c, sequential_colour(0.35 + 0.3 * k, 1.1, 0.2), 1);
+  }
+  EXPECT_GT(darkest, 1000);
+  for (int k = 0; k < 3; ++k) EXPECT_GT(swatch[k], 20) << "band " << k;
+}
+
 // ---- files: atomic, errors name the path, an existing file survives a failure
 
 std::string write_error(const std::function<void()>& write, const std::string& what) {
