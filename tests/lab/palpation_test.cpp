@@ -22,6 +22,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <ostream>
 #include <random>
 #include <string>
 #include <vector>
@@ -117,6 +118,12 @@ struct Case {
   unsigned seed;
   double depth_m, ratio;
 };
+
+// (gtest prints a parameter's bytes, padding too, without this: the test's name in ctest
+// would change from build to build)
+void PrintTo(const Case& c, std::ostream* os) {
+  *os << "seed " << c.seed << ", " << 1e3 * c.depth_m << " mm deep, ratio " << c.ratio;
+}
 
 class PalpationFinds : public ::testing::TestWithParam<Case> {};
 
