@@ -1,5 +1,6 @@
 add_executable(bench_soft ${CMAKE_CURRENT_LIST_DIR}/soft_bench.cpp)
 target_link_libraries(bench_soft PRIVATE hapto::engine benchmark::benchmark)
+target_compile_definitions(bench_soft PRIVATE HAPTO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 hapto_warnings(bench_soft)
 
 # hapto's soft step beside Bullet's soft bodies (btSoftBody links and the deformable world)

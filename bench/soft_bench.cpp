@@ -13,6 +13,8 @@
 #include <limits>
 #include <vector>
 
+#include "hapto/engine/runtime/soft_world.hpp"
+#include "hapto/engine/scene/scene_model.hpp"
 #include "hapto/engine/soft/soft_body.hpp"
 #include "hapto/engine/soft/tet_lattice.hpp"
 
@@ -110,6 +112,44 @@ void soft_step_args(benchmark::internal::Benchmark* b) {
     }
 }
 BENCHMARK(BM_SoftStep)->Apply(soft_step_args)->Unit(benchmark::kMillisecond);
+
+// the shipped palpation liver (scenes/palpation.yaml: E = 5 kPa with its 50 kPa tumour, tet4
+// cells of 6 mm, its 8 ms step) in a SoftWorld, a hand pressing 0.5 N over the tumour: one
+// world step is the body's step and the contact model's three solves, as `hapto palpate`
+// and `hapto run` step it
+void BM_SoftWorldStepPalpation(benchmark::State& state) {
+  const hapto::engine::SceneModel scene =
+      hapto::engine::load_scene(HAPTO_SOURCE_DIR "/scenes/palpation.yaml");
+  hapto::engine::SoftWorld world(scene);
+  const hapto::engine::SoftObjectModel& liver = world.model(0);
+  // the hand on the highest rest node within 1 cm of the tumour's vertical
+  const Eigen::Vector3d tumour(0.012, 0.006, 0.008);
+  Eigen::Vector3d top = tumour;
+  for (const Eigen::Vector3d& p : liver.mesh.nodes())
+    if ((p - tumour).head<2>().norm() < 0.01 && p.z() > top.z()) top = p;
+  hapto::engine::HapticState hand;
+  hand.in_contact = true;
+  hand.contact_object = world.world_object(0);
+  hand.contact_point_W = top;
+  hand.proxy_W = top;
+  hand.contact_triangle = std::numeric_limits<std::uint32_t>::max();  // (the patch)
+  hand.force_W = Eigen::Vector3d(0, 0, 0.5);
+  const int per_step = liver.physics_steps_per_step;
+  for (int k = 0; k < 20 * per_step; ++k) world.step(hand);
+  double iterations = 0.0;
+  long steps = 0;
+  for (auto _ : state) {
+    for (int k = 0; k < per_step; ++k) world.step(hand);
+    iterations += world.body(0).last_pcg_iterations();
+    ++steps;
+  }
+  if (world.faults() != 0) state.SkipWithError("the liver froze");
+  state.counters["elements"] = static_cast<double>(liver.mesh.element_count());
+  state.counters["nodes"] = static_cast<double>(liver.mesh.node_count());
+  state.counters["step_ms"] = 1e3 * world.step_time().mean();
+  state.counters["pcg_iterations"] = iterations / static_cast<double>(steps);
+}
+BENCHMARK(BM_SoftWorldStepPalpation)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -18,6 +18,12 @@ namespace {
 // cache, Eigen's one stream through the values beats the node's three)
 constexpr Eigen::Index kNodeBlockProductMaxNodes = 10000;
 
+ConstrainedPcg::Block3f to_block3f(const Eigen::Matrix3d& m) noexcept {
+  ConstrainedPcg::Block3f b;
+  for (int i = 0; i < 9; ++i) b.m[i] = static_cast<float>(m.data()[i]);
+  return b;
+}
+
 }  // namespace
 
 void ConstrainedPcg::prepare(const SparseMatrixd& pattern) {
@@ -103,19 +109,20 @@ void ConstrainedPcg::filter(Eigen::VectorXd& v) const noexcept {
   }
 }
 
-void ConstrainedPcg::product(const SparseMatrixd& a, const Eigen::VectorXd& p,
-                             Eigen::VectorXd& q) const noexcept {
+double ConstrainedPcg::product(const SparseMatrixd& a, const Eigen::VectorXd& p,
+                               Eigen::VectorXd& q) const noexcept {
   if (!node_blocks_ || size_ > 3 * kNodeBlockProductMaxNodes) {
     // (A is symmetric: A^T p reads each stored column once and writes one entry, where
     // A p would scatter into q)
     q.noalias() = a.transpose() * p;
-    return;
+    return p.dot(q);
   }
   const int* outer = a.outerIndexPtr();
   const int* inner = a.innerIndexPtr();
   const double* values = a.valuePtr();
   const double* pv = p.data();
   const Eigen::Index nodes = size_ / 3;
+  double pq = 0.0;
   for (Eigen::Index j = 0; j < nodes; ++j) {
     const int first = outer[3 * j], count = outer[3 * j + 1] - first;
     const double* c0 = values + first;
@@ -132,7 +139,9 @@ void ConstrainedPcg::product(const SparseMatrixd& a, const Eigen::VectorXd& p,
     q[3 * j] = s0;
     q[3 * j + 1] = s1;
     q[3 * j + 2] = s2;
+    pq += pv[3 * j] * s0 + pv[3 * j + 1] * s1 + pv[3 * j + 2] * s2;
   }
+  return pq;
 }
 
 bool ConstrainedPcg::factor(const SparseMatrixd& a) noexcept {
@@ -182,16 +191,18 @@ bool ConstrainedPcg::invert_blocks(const SparseMatrixd& a) noexcept {
 void ConstrainedPcg::block_factor() {
   const SparseMatrixd& l = ic_.matrixL();
   const int nodes = static_cast<int>(size_ / 3);
-  diagonal_inverse_.assign(static_cast<std::size_t>(nodes), Eigen::Matrix3d::Zero());
+  diagonal_inverse_.assign(static_cast<std::size_t>(nodes), Block3f{});
   below_.clear();
   below_row_.clear();
   below_start_.assign(static_cast<std::size_t>(nodes) + 1, 0);
   slot_.assign(static_cast<std::size_t>(nodes), -1);
+  std::vector<Eigen::Matrix3d> column;  // this node column's blocks, in double
   const int* outer = l.outerIndexPtr();
   const int* inner = l.innerIndexPtr();
   const double* values = l.valuePtr();
   for (int j = 0; j < nodes; ++j) {
-    const std::size_t first = below_.size();
+    const std::size_t first = below_row_.size();
+    column.clear();
     Eigen::Matrix3d d = Eigen::Matrix3d::Zero();
     for (int c = 0; c < 3; ++c) {
       const int col = 3 * j + c;
@@ -203,59 +214,120 @@ void ConstrainedPcg::block_factor() {
         }
         int& at = slot_[static_cast<std::size_t>(node)];
         if (at < 0) {
-          at = static_cast<int>(below_.size());
-          below_.push_back(Eigen::Matrix3d::Zero());
+          at = static_cast<int>(column.size());
+          column.push_back(Eigen::Matrix3d::Zero());
           below_row_.push_back(node);
         }
-        below_[static_cast<std::size_t>(at)](r, c) = values[k];
+        column[static_cast<std::size_t>(at)](r, c) = values[k];
       }
     }
-    for (std::size_t k = first; k < below_.size(); ++k)
+    for (std::size_t k = first; k < below_row_.size(); ++k)
       slot_[static_cast<std::size_t>(below_row_[k])] = -1;
+    for (const Eigen::Matrix3d& b : column) below_.push_back(to_block3f(b));
     below_start_[static_cast<std::size_t>(j) + 1] = static_cast<int>(below_.size());
     diagonal_inverse_[static_cast<std::size_t>(j)] =
-        d.triangularView<Eigen::Lower>().solve(Eigen::Matrix3d::Identity());
+        to_block3f(d.triangularView<Eigen::Lower>().solve(Eigen::Matrix3d::Identity()));
   }
 }
 
 void ConstrainedPcg::block_solve(Eigen::VectorXd& z) const noexcept {
+  // (the blocks in single precision: half the bytes, and each solve streams them twice; the
+  // arithmetic stays double, and both sweeps use the same blocks, so the preconditioner is
+  // still the symmetric (L L^T)^-1 of the rounded factor)
   const int nodes = static_cast<int>(diagonal_inverse_.size());
   double* y = z.data();
   for (int j = 0; j < nodes; ++j) {  // L y = z, by columns
-    Eigen::Map<Eigen::Vector3d> yj(y + 3 * j);
-    yj = diagonal_inverse_[static_cast<std::size_t>(j)] * Eigen::Vector3d(yj);
-    for (int k = below_start_[static_cast<std::size_t>(j)];
-         k < below_start_[static_cast<std::size_t>(j) + 1]; ++k)
-      Eigen::Map<Eigen::Vector3d>(y + 3 * below_row_[static_cast<std::size_t>(k)]).noalias() -=
-          below_[static_cast<std::size_t>(k)] * yj;
+    double* yj = y + 3 * j;
+    const float* d = diagonal_inverse_[static_cast<std::size_t>(j)].m;
+    const double y0 = d[0] * yj[0] + d[3] * yj[1] + d[6] * yj[2];
+    const double y1 = d[1] * yj[0] + d[4] * yj[1] + d[7] * yj[2];
+    const double y2 = d[2] * yj[0] + d[5] * yj[1] + d[8] * yj[2];
+    yj[0] = y0;
+    yj[1] = y1;
+    yj[2] = y2;
+    const int end = below_start_[static_cast<std::size_t>(j) + 1];
+    for (int k = below_start_[static_cast<std::size_t>(j)]; k < end; ++k) {
+      const float* b = below_[static_cast<std::size_t>(k)].m;
+      double* yr = y + 3 * below_row_[static_cast<std::size_t>(k)];
+      yr[0] -= b[0] * y0 + b[3] * y1 + b[6] * y2;
+      yr[1] -= b[1] * y0 + b[4] * y1 + b[7] * y2;
+      yr[2] -= b[2] * y0 + b[5] * y1 + b[8] * y2;
+    }
   }
   for (int j = nodes - 1; j >= 0; --j) {  // L^T z = y, by the same columns
-    Eigen::Vector3d yj = Eigen::Map<const Eigen::Vector3d>(y + 3 * j);
-    for (int k = below_start_[static_cast<std::size_t>(j)];
-         k < below_start_[static_cast<std::size_t>(j) + 1]; ++k)
-      yj.noalias() -=
-          below_[static_cast<std::size_t>(k)].transpose() *
-          Eigen::Map<const Eigen::Vector3d>(y + 3 * below_row_[static_cast<std::size_t>(k)]);
-    Eigen::Map<Eigen::Vector3d>(y + 3 * j) =
-        diagonal_inverse_[static_cast<std::size_t>(j)].transpose() * yj;
+    double* yj = y + 3 * j;
+    double y0 = yj[0], y1 = yj[1], y2 = yj[2];
+    const int end = below_start_[static_cast<std::size_t>(j) + 1];
+    for (int k = below_start_[static_cast<std::size_t>(j)]; k < end; ++k) {
+      const float* b = below_[static_cast<std::size_t>(k)].m;
+      const double* yr = y + 3 * below_row_[static_cast<std::size_t>(k)];
+      y0 -= b[0] * yr[0] + b[1] * yr[1] + b[2] * yr[2];
+      y1 -= b[3] * yr[0] + b[4] * yr[1] + b[5] * yr[2];
+      y2 -= b[6] * yr[0] + b[7] * yr[1] + b[8] * yr[2];
+    }
+    const float* d = diagonal_inverse_[static_cast<std::size_t>(j)].m;  // D^-T
+    yj[0] = d[0] * y0 + d[1] * y1 + d[2] * y2;
+    yj[1] = d[3] * y0 + d[4] * y1 + d[5] * y2;
+    yj[2] = d[6] * y0 + d[7] * y1 + d[8] * y2;
   }
 }
 
-void ConstrainedPcg::precondition(const Eigen::VectorXd& r, Eigen::VectorXd& z, bool ic) noexcept {
+double ConstrainedPcg::precondition(const Eigen::VectorXd& r, Eigen::VectorXd& z,
+                                   bool ic) noexcept {
+  const Eigen::Index n = size_;
+  const double* f = free_.data();
+  const double* rv = r.data();
+  double* zv = z.data();
+  double rz = 0.0;
   if (ic) {
     // z = S L^-T L^-1 S r, Eigen's IncompleteCholesky::solve by node blocks and without its
-    // temporaries (natural ordering: no permutation)
-    const auto& scale = ic_.scalingS();
-    z = scale.cwiseProduct(r);
+    // temporaries (natural ordering: no permutation), the held entries then set to 0
+    const double* scale = ic_.scalingS().data();
+    for (Eigen::Index i = 0; i < n; ++i) zv[i] = scale[i] * rv[i];
     block_solve(z);
-    z.array() *= scale.array();
+    for (Eigen::Index i = 0; i < n; ++i) {
+      zv[i] *= scale[i] * f[i];
+      rz += rv[i] * zv[i];
+    }
   } else {
     for (std::size_t node = 0; node < block_inverse_.size(); ++node) {
       const Eigen::Index i = static_cast<Eigen::Index>(3 * node);
       z.segment<3>(i).noalias() = block_inverse_[node] * r.segment<3>(i);
+      for (Eigen::Index k = i; k < i + 3; ++k) {
+        zv[k] *= f[k];
+        rz += rv[k] * zv[k];
+      }
     }
   }
-  filter(z);
+  // the normals last: r has no part along them, so r . z is as it was
+  for (std::size_t k = 0; k < normal_nodes_.size(); ++k) {
+    auto s = z.segment<3>(3 * static_cast<Eigen::Index>(normal_nodes_[k]));
+    s -= normals_[k] * normals_[k].dot(s);
+  }
+  return rz;
+}
+
+double ConstrainedPcg::update(double alpha, Eigen::VectorXd& x) noexcept {
+  // x += alpha p, r -= alpha F q (F: the filter; p is already in its range), and |r|^2
+  const Eigen::Index n = size_;
+  const double* f = free_.data();
+  const double* pv = p_.data();
+  const double* qv = q_.data();
+  double* xv = x.data();
+  double* rv = r_.data();
+  double rr = 0.0;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    xv[i] += alpha * pv[i];
+    rv[i] -= alpha * f[i] * qv[i];
+    rr += rv[i] * rv[i];
+  }
+  for (std::size_t k = 0; k < normal_nodes_.size(); ++k) {
+    auto s = r_.segment<3>(3 * static_cast<Eigen::Index>(normal_nodes_[k]));
+    const double before = s.squaredNorm();
+    s -= normals_[k] * normals_[k].dot(s);
+    rr += s.squaredNorm() - before;
+  }
+  return std::sqrt(std::max(0.0, rr));
 }
 
 PcgResult ConstrainedPcg::solve(const SparseMatrixd& a, const Eigen::VectorXd& b,
@@ -280,22 +352,19 @@ PcgResult ConstrainedPcg::solve(const SparseMatrixd& a, const Eigen::VectorXd& b
   }
   const double goal = def.tolerance * b_norm;
   double r_norm = r_.norm();
-  precondition(r_, z_, ic);
+  double rz = precondition(r_, z_, ic);
   p_ = z_;
-  double rz = r_.dot(z_);
   while (r_norm > goal && out.iterations < def.max_iterations) {
-    product(a, p_, q_);
-    filter(q_);
-    const double pq = p_.dot(q_);
+    // (p is in the filter's range, so p . F A p = p . A p: q is filtered in update())
+    const double pq = product(a, p_, q_);
     if (!(pq > 0.0) || !std::isfinite(pq)) break;  // not positive definite, or not finite
     const double alpha = rz / pq;
-    x.noalias() += alpha * p_;
-    r_.noalias() -= alpha * q_;
-    r_norm = r_.norm();
+    r_norm = update(alpha, x);
     ++out.iterations;
-    precondition(r_, z_, ic);
-    const double rz_next = r_.dot(z_);
-    p_ = z_ + (rz_next / rz) * p_;
+    if (r_norm <= goal) break;
+    const double rz_next = precondition(r_, z_, ic);
+    const double beta = rz_next / rz;
+    p_ = z_ + beta * p_;
     rz = rz_next;
   }
   out.relative_residual = r_norm / b_norm;

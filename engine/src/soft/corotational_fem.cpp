@@ -58,6 +58,37 @@ Eigen::Matrix3d polar_rotation_svd(const Eigen::Matrix3d& f) {
   return u * v.transpose();
 }
 
+// r <- the rotation of the polar decomposition of f, from r: G = r^T f is near a symmetric
+// positive matrix, and Newton's iteration X <- (X + X^-T) / 2 takes it to its orthogonal
+// factor quadratically (Higham 1986), two or three steps from a warm start; an inverted
+// element (det F <= 0) or no convergence: the SVD, reflection removed. Returns the steps
+int polar_update(const Eigen::Matrix3d& f, Eigen::Matrix3d& r) noexcept {
+  Eigen::Matrix3d g = r.transpose() * f;
+  bool settled = false;
+  int it = 0;
+  if (g.determinant() > 0.0) {
+    while (it < 30 && !settled) {
+      ++it;
+      // X^-T = cof(X) / det X, the cofactors' columns the cross products of X's
+      const Eigen::Vector3d c0 = g.col(1).cross(g.col(2)), c1 = g.col(2).cross(g.col(0)),
+                            c2 = g.col(0).cross(g.col(1));
+      const double det = g.col(0).dot(c0);
+      if (!(det > 0.0)) break;
+      const double half_inverse = 0.5 / det;
+      Eigen::Matrix3d next;
+      next.col(0) = 0.5 * g.col(0) + half_inverse * c0;
+      next.col(1) = 0.5 * g.col(1) + half_inverse * c1;
+      next.col(2) = 0.5 * g.col(2) + half_inverse * c2;
+      // (the iteration converges quadratically: a change of e leaves an error of about
+      // e^2 / 2, so below 1e-7 g is orthogonal to 5e-15, without a step to confirm it)
+      settled = (next - g).cwiseAbs().maxCoeff() <= 1e-7;
+      g = next;
+    }
+  }
+  r = settled ? Eigen::Matrix3d(r * g) : polar_rotation_svd(f);
+  return it;
+}
+
 // K = sum R K0 R^T into values, N nodes per element at compile time (the loops unroll and
 // the blocks stay in registers). Block (b, a) is the transpose of block (a, b) (K0 is
 // symmetric), so only a <= b is computed
@@ -84,14 +115,16 @@ void assemble_rotated(const std::vector<Eigen::MatrixXd>& k0,
   }
 }
 
-// f -= sum R K0 (R^T x - X), N nodes per element at compile time
+// f -= sum R K0 (R^T x - X), N nodes per element at compile time; the energy
+// 1/2 sum (R^T x - X)^T K0 (R^T x - X) returned
 template <int N>
-void add_rotated_force(const TetMesh& mesh, const std::vector<Eigen::MatrixXd>& k0,
-                       const std::vector<Eigen::Matrix3d>& rotation, const Eigen::VectorXd& rest,
-                       const Eigen::VectorXd& x, Eigen::VectorXd& f) noexcept {
+double add_rotated_force(const TetMesh& mesh, const std::vector<Eigen::MatrixXd>& k0,
+                         const std::vector<Eigen::Matrix3d>& rotation, const Eigen::VectorXd& rest,
+                         const Eigen::VectorXd& x, Eigen::VectorXd& f) noexcept {
   using ElementMatrix = Eigen::Matrix<double, 3 * N, 3 * N>;
   using ElementVector = Eigen::Matrix<double, 3 * N, 1>;
   ElementVector local, force;
+  double energy = 0.0;
   for (std::size_t e = 0; e < k0.size(); ++e) {
     const auto el = mesh.element(e);
     const Eigen::Matrix3d& r = rotation[e];
@@ -99,42 +132,46 @@ void add_rotated_force(const TetMesh& mesh, const std::vector<Eigen::MatrixXd>& 
       local.template segment<3>(3 * a) =
           r.transpose() * x.segment<3>(3 * el[a]) - rest.segment<3>(3 * el[a]);
     force.noalias() = Eigen::Map<const ElementMatrix>(k0[e].data()) * local;
+    energy += 0.5 * local.dot(force);
     for (int a = 0; a < N; ++a) f.segment<3>(3 * el[a]) -= r * force.template segment<3>(3 * a);
   }
+  return energy;
 }
 
 // 4-node elements by their gradients (docs/soft.md, One pattern): with G = R g,
 //   R K0_ab R^T = V [mu (g_a . g_b) I + mu G_b G_a^T + lambda G_a G_b^T],
 // a scalar and two outer products per block where R K0 R^T takes two 3 x 3 products
+void add_linear_blocks(const LinearTet& t, const Eigen::Matrix3d& r, const std::int32_t* offset,
+                       double* values) noexcept {
+  constexpr int kN = TetMesh::kLinear;
+  double g[kN][3];  // (scalar loops: Eigen's small outer products did not unroll as well)
+  for (int a = 0; a < kN; ++a)
+    for (int i = 0; i < 3; ++i)
+      g[a][i] = r(i, 0) * t.g(0, a) + r(i, 1) * t.g(1, a) + r(i, 2) * t.g(2, a);
+  for (int b = 0; b < kN; ++b)
+    for (int a = 0; a <= b; ++a) {
+      const double d = t.v_mu * (g[a][0] * g[b][0] + g[a][1] * g[b][1] + g[a][2] * g[b][2]);
+      double block[3][3];  // [row][column]
+      for (int row = 0; row < 3; ++row)
+        for (int c = 0; c < 3; ++c)
+          block[row][c] = t.v_mu * g[b][row] * g[a][c] + t.v_lambda * g[a][row] * g[b][c] +
+                          (row == c ? d : 0.0);
+      const std::int32_t* ab = offset + (a * kN + b) * 3;
+      for (int c = 0; c < 3; ++c)
+        for (int row = 0; row < 3; ++row) values[ab[c] + row] += block[row][c];
+      if (a == b) continue;
+      const std::int32_t* ba = offset + (b * kN + a) * 3;
+      for (int c = 0; c < 3; ++c)
+        for (int row = 0; row < 3; ++row) values[ba[c] + row] += block[c][row];
+    }
+}
+
 void assemble_linear(const std::vector<LinearTet>& tets,
                      const std::vector<Eigen::Matrix3d>& rotation, const std::int32_t* offsets,
                      double* values) noexcept {
-  constexpr int kN = TetMesh::kLinear;
-  for (std::size_t e = 0; e < tets.size(); ++e) {
-    const LinearTet& t = tets[e];
-    const Eigen::Matrix3d& r = rotation[e];
-    double g[kN][3];  // (scalar loops: Eigen's small outer products did not unroll as well)
-    for (int a = 0; a < kN; ++a)
-      for (int i = 0; i < 3; ++i)
-        g[a][i] = r(i, 0) * t.g(0, a) + r(i, 1) * t.g(1, a) + r(i, 2) * t.g(2, a);
-    const std::int32_t* offset = offsets + e * static_cast<std::size_t>(3 * kN * kN);
-    for (int b = 0; b < kN; ++b)
-      for (int a = 0; a <= b; ++a) {
-        const double d = t.v_mu * (g[a][0] * g[b][0] + g[a][1] * g[b][1] + g[a][2] * g[b][2]);
-        double block[3][3];  // [row][column]
-        for (int row = 0; row < 3; ++row)
-          for (int c = 0; c < 3; ++c)
-            block[row][c] = t.v_mu * g[b][row] * g[a][c] + t.v_lambda * g[a][row] * g[b][c] +
-                            (row == c ? d : 0.0);
-        const std::int32_t* ab = offset + (a * kN + b) * 3;
-        for (int c = 0; c < 3; ++c)
-          for (int row = 0; row < 3; ++row) values[ab[c] + row] += block[row][c];
-        if (a == b) continue;
-        const std::int32_t* ba = offset + (b * kN + a) * 3;
-        for (int c = 0; c < 3; ++c)
-          for (int row = 0; row < 3; ++row) values[ba[c] + row] += block[c][row];
-      }
-  }
+  constexpr std::size_t kPerElement = 3 * TetMesh::kLinear * TetMesh::kLinear;
+  for (std::size_t e = 0; e < tets.size(); ++e)
+    add_linear_blocks(tets[e], rotation[e], offsets + e * kPerElement, values);
 }
 
 // the element's stress-like P = V [mu (H + H^T) + lambda tr(H) I] of H = sum_a u_a g_a^T,
@@ -240,48 +277,39 @@ void CorotationalFem::reset_rotations() noexcept {
 void CorotationalFem::update_rotations(const Eigen::VectorXd& x) noexcept {
   long iterations = 0;
   for (std::size_t e = 0; e < mesh_.element_count(); ++e) {
-    const auto el = mesh_.element(e);
-    Eigen::Matrix3d ds;
-    const Eigen::Vector3d x0 = x.segment<3>(3 * el[0]);
-    for (int c = 0; c < 3; ++c) ds.col(c) = x.segment<3>(3 * el[c + 1]) - x0;
-    const Eigen::Matrix3d f = ds * dm_inverse_[e];
-    if (!f.allFinite()) continue;  // the caller's finiteness check catches it
-    // the polar rotation of F relative to the last one: G = R^T F is near a symmetric
-    // positive matrix, and Newton's iteration X <- (X + X^-T) / 2 takes it to its
-    // orthogonal factor quadratically (Higham 1986), two or three steps from a warm start
-    Eigen::Matrix3d g = rotation_[e].transpose() * f;
-    bool settled = false;
-    if (g.determinant() > 0.0) {
-      for (int it = 0; it < 30 && !settled; ++it) {
-        ++iterations;
-        const Eigen::Matrix3d next = 0.5 * (g + g.inverse().transpose());
-        // (the iteration converges quadratically: a change of e leaves an error of about
-        // e^2 / 2, so below 1e-7 g is orthogonal to 5e-15, without a step to confirm it)
-        settled = (next - g).cwiseAbs().maxCoeff() <= 1e-7;
-        g = next;
-      }
-    }
-    // an inverted element (det F <= 0) or no convergence: the SVD, reflection removed
-    rotation_[e] = settled ? Eigen::Matrix3d(rotation_[e] * g) : polar_rotation_svd(f);
+    const Eigen::Matrix3d f = deformation_gradient(e, x);
+    if (f.allFinite()) iterations += polar_update(f, rotation_[e]);
+    // (not finite: the caller's finiteness check catches it)
   }
   last_iterations_ = static_cast<double>(iterations) /
                      static_cast<double>(std::max<std::size_t>(1, mesh_.element_count()));
 }
 
-void CorotationalFem::add_elastic_force(const Eigen::VectorXd& x,
-                                        Eigen::VectorXd& f) const noexcept {
-  if (mesh_.nodes_per_element() == TetMesh::kLinear) {
-    Eigen::Matrix3d h;
-    for (std::size_t e = 0; e < linear_.size(); ++e) {
-      const Eigen::Matrix3d& r = rotation_[e];
-      const Eigen::Matrix3d rp = r * linear_stress(linear_[e], r, mesh_, e, rest_, x, h);
-      const auto el = mesh_.element(e);
-      for (int a = 0; a < TetMesh::kLinear; ++a)
-        f.segment<3>(3 * el[a]).noalias() -= rp * linear_[e].g.col(a);
-    }
-  } else {
-    add_rotated_force<TetMesh::kQuadratic>(mesh_, k0_, rotation_, rest_, x, f);
+Eigen::Matrix3d CorotationalFem::deformation_gradient(std::size_t e,
+                                                      const Eigen::VectorXd& x) const noexcept {
+  const auto el = mesh_.element(e);
+  Eigen::Matrix3d ds;
+  const Eigen::Vector3d x0 = x.segment<3>(3 * el[0]);
+  for (int c = 0; c < 3; ++c) ds.col(c) = x.segment<3>(3 * el[c + 1]) - x0;
+  return ds * dm_inverse_[e];
+}
+
+double CorotationalFem::add_elastic_force(const Eigen::VectorXd& x,
+                                          Eigen::VectorXd& f) const noexcept {
+  if (mesh_.nodes_per_element() != TetMesh::kLinear)
+    return add_rotated_force<TetMesh::kQuadratic>(mesh_, k0_, rotation_, rest_, x, f);
+  double energy = 0.0;
+  Eigen::Matrix3d h;
+  for (std::size_t e = 0; e < linear_.size(); ++e) {
+    const Eigen::Matrix3d& r = rotation_[e];
+    const Eigen::Matrix3d p = linear_stress(linear_[e], r, mesh_, e, rest_, x, h);
+    energy += 0.5 * p.cwiseProduct(h).sum();
+    const Eigen::Matrix3d rp = r * p;
+    const auto el = mesh_.element(e);
+    for (int a = 0; a < TetMesh::kLinear; ++a)
+      f.segment<3>(3 * el[a]).noalias() -= rp * linear_[e].g.col(a);
   }
+  return energy;
 }
 
 double CorotationalFem::elastic_energy(const Eigen::VectorXd& x) const noexcept {
@@ -315,6 +343,42 @@ void CorotationalFem::assemble_stiffness(SparseMatrixd& k) const noexcept {
   } else {
     assemble_rotated<TetMesh::kQuadratic>(k0_, rotation_, block_offset_.data(), values);
   }
+}
+
+double CorotationalFem::assemble_step(const Eigen::VectorXd& x, bool corotational,
+                                      SparseMatrixd& k, Eigen::VectorXd& f) noexcept {
+  if (mesh_.nodes_per_element() != TetMesh::kLinear) {
+    if (corotational) update_rotations(x);
+    assemble_stiffness(k);
+    return add_elastic_force(x, f);
+  }
+  // 4-node elements: each element's rotation, blocks and force while its nodes are in
+  // cache, the same arithmetic as the three calls in turn
+  double* values = k.valuePtr();
+  std::fill(values, values + k.nonZeros(), 0.0);
+  constexpr std::size_t kPerElement = 3 * TetMesh::kLinear * TetMesh::kLinear;
+  long iterations = 0;
+  double energy = 0.0;
+  Eigen::Matrix3d h;
+  for (std::size_t e = 0; e < linear_.size(); ++e) {
+    Eigen::Matrix3d& r = rotation_[e];
+    if (corotational) {
+      const Eigen::Matrix3d df = deformation_gradient(e, x);
+      if (df.allFinite()) iterations += polar_update(df, r);
+    }
+    const LinearTet& t = linear_[e];
+    add_linear_blocks(t, r, block_offset_.data() + e * kPerElement, values);
+    const Eigen::Matrix3d p = linear_stress(t, r, mesh_, e, rest_, x, h);
+    energy += 0.5 * p.cwiseProduct(h).sum();
+    const Eigen::Matrix3d rp = r * p;
+    const auto el = mesh_.element(e);
+    for (int a = 0; a < TetMesh::kLinear; ++a)
+      f.segment<3>(3 * el[a]).noalias() -= rp * t.g.col(a);
+  }
+  if (corotational)
+    last_iterations_ = static_cast<double>(iterations) /
+                       static_cast<double>(std::max<std::size_t>(1, linear_.size()));
+  return energy;
 }
 
 void ConstrainedSolver::analyze(const SparseMatrixd& pattern) {

@@ -73,6 +73,8 @@ SoftBody::SoftBody(TetMesh mesh, const SoftBodyDef& def)
     throw InputError(def_.name, 0, 0, "pcg.max_iterations", "must be at least 1");
   v_next_ = Eigen::VectorXd::Zero(n);
   v_prev_ = Eigen::VectorXd::Zero(n);
+  v_prev2_ = Eigen::VectorXd::Zero(n);
+  x0_ = elastic_force_ = delta_ = k_delta_ = Eigen::VectorXd::Zero(n);
   pcg_.prepare(fem_.pattern());
   contacts_.reset(fem_.mesh().node_count());
   constraints_changed();
@@ -140,6 +142,7 @@ bool SoftBody::set_state(const Eigen::VectorXd& x, const Eigen::VectorXd& v) noe
   for (std::size_t i = 0; i < fixed_.size(); ++i)
     if (fixed_[i]) v_[static_cast<Eigen::Index>(i)] = 0.0;
   v_prev_ = v_;  // no trend to extrapolate
+  v_prev2_ = v_;
   if (def_.corotational) fem_.update_rotations(x_);
   return true;
 }
@@ -204,7 +207,9 @@ bool SoftBody::solve_step(double h) noexcept {
   if (def_.solver == SoftSolver::pcg) {
     refresh_preconditioner(h);
     // the start of the iteration: the velocity extrapolated from the last two steps
-    if (steps_ > 1) {
+    if (steps_ > 2) {
+      v_next_ = 3.0 * (v_ - v_prev_) + v_prev2_;
+    } else if (steps_ > 1) {
       v_next_ = 2.0 * v_ - v_prev_;
     } else {
       v_next_ = v_;
@@ -243,17 +248,17 @@ bool SoftBody::solve_step_system(const Eigen::VectorXd& b, Eigen::VectorXd& u) n
 void SoftBody::step(double dt_s) noexcept {
   if (frozen_) return;
   const auto t0 = std::chrono::steady_clock::now();
-  const Eigen::VectorXd x0 = x_;
+  x0_ = x_;
+  const Eigen::VectorXd& x0 = x0_;
   if (!(dt_s > 0.0) || !std::isfinite(dt_s)) return fault(SoftFault::bad_step, x0);
   if (!f_ext_.allFinite()) return fault(SoftFault::non_finite, x0);
   const double h = dt_s;
   const SoftMaterialDef& m = def_.material;
-  if (def_.corotational) fem_.update_rotations(x_);
-  fem_.assemble_stiffness(k_);
+  elastic_force_.setZero();
+  const double elastic_energy0 = fem_.assemble_step(x_, def_.corotational, k_, elastic_force_);
   const Eigen::VectorXd& mass = fem_.lumped_mass();
-  force_ = f_ext_;
+  force_ = f_ext_ + elastic_force_;
   for (Eigen::Index i = 0; i < force_.size(); ++i) force_[i] += mass[i] * def_.gravity_m_s2[i % 3];
-  fem_.add_elastic_force(x_, force_);
   // A = (1 + h alpha) M + (h^2 + h beta) K, on K's pattern (M is diagonal)
   const double ck = h * h + h * m.rayleigh_beta_s, cm = 1.0 + h * m.rayleigh_alpha_per_s;
   const double* kv = k_.valuePtr();
@@ -271,6 +276,7 @@ void SoftBody::step(double dt_s) noexcept {
   if (!solve_step(h)) return fault(SoftFault::solve_failed, x0);
   last_solve_ms_ = ms_since(t1);
   x_ = x0 + h * v_next_;
+  v_prev2_ = v_prev_;
   v_prev_ = v_;
   v_ = v_next_;
   contacts_.project(x_, v_, mass, h, fixed_);
@@ -281,7 +287,13 @@ void SoftBody::step(double dt_s) noexcept {
   for (Eigen::Index i = 0; i < v_.size(); i += 3)
     fastest = std::max(fastest, v_.segment<3>(i).squaredNorm());
   if (std::sqrt(fastest) > def_.max_speed_m_s) return fault(SoftFault::too_fast, x0);
-  const double energy = kinetic_energy() + fem_.elastic_energy(x_);
+  // the elastic energy where the step ended, from its quadratic model (K symmetric: the
+  // transposed product reads each column once)
+  delta_ = x_ - x0;
+  k_delta_.noalias() = k_.transpose() * delta_;
+  last_elastic_energy_j_ =
+      elastic_energy0 - elastic_force_.dot(delta_) + 0.5 * delta_.dot(k_delta_);
+  const double energy = kinetic_energy() + last_elastic_energy_j_;
   if (!std::isfinite(energy)) return fault(SoftFault::non_finite, x0);
   if (energy > energy_limit_) return fault(SoftFault::energy, x0);
   last_step_ms_ = ms_since(t0);

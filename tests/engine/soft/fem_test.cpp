@@ -16,7 +16,10 @@
 //   - the sparse K assembled equals the sum of the dense element matrices;
 //   - the jittered box (make_jittered_box_tets, which the patch and rotation tests and
 //     `hapto soft patch` use) keeps the grid's elements and its face nodes, moves the inside
-//     nodes within the jitter, the same for one seed in 4- and 10-node meshes.
+//     nodes within the jitter, the same for one seed in 4- and 10-node meshes;
+//   - the step's one pass (assemble_step: rotations, K, force, energy) gives exactly, bit for
+//     bit, what update_rotations, assemble_stiffness, add_elastic_force and elastic_energy
+//     give in turn, on a rotated, strained lattice of 4- and 10-node elements.
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -238,4 +241,36 @@ TEST(SoftValidation, RigidRotationHasNoElasticForce) {
 }
 
 }  // namespace
+TEST(CorotationalFem, TheStepsOnePassIsTheThreeCallsExactly) {
+  for (int per : {TetMesh::kLinear, TetMesh::kQuadratic}) {
+    const TetMesh mesh = jittered_box(per, 0.03, 0.01);
+    CorotationalFem separate(mesh, {random_material()});
+    CorotationalFem fused = separate;
+    const Eigen::Matrix3d q = random_rotation(uniform(0.5, 3.0));
+    Eigen::VectorXd x = separate.rest();
+    for (Eigen::Index i = 0; i < x.size(); i += 3)
+      x.segment<3>(i) = q * (x.segment<3>(i) + 1e-3 * Eigen::Vector3d(uniform(-1, 1),
+                                                                      uniform(-1, 1),
+                                                                      uniform(-1, 1)));
+    for (int step = 0; step < 2; ++step) {  // (the second from the first one's rotations)
+      separate.update_rotations(x);
+      SparseMatrixd k_separate = separate.pattern(), k_fused = fused.pattern();
+      separate.assemble_stiffness(k_separate);
+      Eigen::VectorXd f_separate = Eigen::VectorXd::Constant(x.size(), 0.5);
+      Eigen::VectorXd f_fused = f_separate;
+      const double e_separate = separate.add_elastic_force(x, f_separate);
+      const double e_fused = fused.assemble_step(x, true, k_fused, f_fused);
+      for (std::size_t e = 0; e < mesh.element_count(); ++e)
+        ASSERT_EQ(fused.rotations()[e], separate.rotations()[e]) << per << " element " << e;
+      for (Eigen::Index i = 0; i < k_fused.nonZeros(); ++i)
+        ASSERT_EQ(k_fused.valuePtr()[i], k_separate.valuePtr()[i]) << per << " entry " << i;
+      EXPECT_EQ(f_fused, f_separate) << per;
+      EXPECT_EQ(e_fused, e_separate) << per;
+      EXPECT_NEAR(e_separate, separate.elastic_energy(x), 1e-12 * e_separate) << per;
+      EXPECT_GT(e_separate, 0.0) << per;
+      for (Eigen::Index i = 0; i < x.size(); ++i) x[i] += 2e-4 * uniform(-1, 1);
+    }
+  }
+}
+
 }  // namespace hapto::engine

@@ -9,7 +9,10 @@
 //     1 ms physics step: no fault, finite, its kinetic energy decays;
 //   - a NaN force, a force that throws nodes past max_speed_m_s, a bad dt: each freezes the
 //     body, counts one fault, leaves its last finite positions, and later steps do nothing;
-//   - a fixed node out of range, a bad material are refused naming the field.
+//   - a fixed node out of range, a bad material are refused naming the field;
+//   - the blow-up guard's elastic energy (the step's quadratic model, no element pass) is
+//     the elastic energy where the step ended, for 4- and 10-node elements, while a swung
+//     cantilever turns its elements.
 #include <cmath>
 #include <limits>
 #include <random>
@@ -86,6 +89,26 @@ TEST(SoftBody, FreeBodyFallsAsBackwardEulerSaysAndStaysUndeformed) {
   EXPECT_NEAR(vz, -9.81 * h * steps, 1e-9);
   EXPECT_NEAR(dz, -9.81 * h * h * steps * (steps + 1) / 2.0, 1e-9);
   EXPECT_LT(body.elastic_energy(), 1e-12 * body.kinetic_energy());
+}
+
+TEST(SoftBody, TheGuardsEnergyIsTheElasticEnergyWhereTheStepEnds) {
+  for (int nodes : {TetMesh::kLinear, TetMesh::kQuadratic}) {
+    SoftBodyDef def;
+    def.material.youngs_modulus_pa = 2e4;
+    def.material.poisson_ratio = 0.4;
+    def.gravity_m_s2 = Eigen::Vector3d(0.0, 0.0, -9.81);
+    SoftBody body(make_box_tets({0, -0.01, -0.01}, {0.08, 0.01, 0.01}, 0.01, nodes), def);
+    body.fix_in_box({-1, -1, -1}, {1e-9, 1, 1});
+    double largest = 0.0;
+    for (int i = 0; i < 120; ++i) {
+      body.step(0.002);
+      ASSERT_FALSE(body.frozen()) << to_string(body.last_fault());
+      const double e = body.elastic_energy();
+      largest = std::max(largest, e);
+      EXPECT_NEAR(body.last_elastic_energy_j(), e, 1e-9 * e + 1e-18) << nodes << " step " << i;
+    }
+    EXPECT_GT(largest, 1e-6) << nodes;  // (a real bend: the soft beam droops)
+  }
 }
 
 TEST(SoftBody, StableAtThePhysicsStepAcrossStiffness) {

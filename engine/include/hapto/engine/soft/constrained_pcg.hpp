@@ -56,6 +56,9 @@ struct PcgResult {
 class ConstrainedPcg {
  public:
   using SparseMatrixd = Eigen::SparseMatrix<double>;
+  struct Block3f {  // a 3 x 3 block of the factor, column-major, in single precision
+    float m[9] = {};
+  };
 
   // the places of every node's diagonal 3 x 3 block in pattern's values (rows in
   // consecutive triples, one per node), and the work vectors
@@ -81,14 +84,18 @@ class ConstrainedPcg {
                    const std::vector<Eigen::Vector3d>& normals) noexcept;
 
  private:
-  void precondition(const Eigen::VectorXd& r, Eigen::VectorXd& z, bool ic) noexcept;
+  // z = F B^-1 r (B: the factor, or the diagonal blocks; F: the filter); returns r . z
+  double precondition(const Eigen::VectorXd& r, Eigen::VectorXd& z, bool ic) noexcept;
+  // one step along p_ with q_ = A p_: x += alpha p_, r_ -= alpha F q_; returns |r_|
+  double update(double alpha, Eigen::VectorXd& x) noexcept;
   bool invert_blocks(const SparseMatrixd& a) noexcept;
   void filter(Eigen::VectorXd& v) const noexcept;       // held entries and normals to 0
   void block_factor();                                  // ic_'s L into the node blocks
   void block_solve(Eigen::VectorXd& z) const noexcept;  // z <- L^-T L^-1 z
   // q = A p by node columns: a node's three columns share their rows, in triples (the
-  // pattern's, checked by prepare()), so one row index serves a 3 x 3 block
-  void product(const SparseMatrixd& a, const Eigen::VectorXd& p, Eigen::VectorXd& q) const noexcept;
+  // pattern's, checked by prepare()), so one row index serves a 3 x 3 block; returns p . q
+  double product(const SparseMatrixd& a, const Eigen::VectorXd& p,
+                 Eigen::VectorXd& q) const noexcept;
 
   Eigen::Index size_ = 0;
   std::vector<Eigen::Index> block_places_;      // 9 per node, column-major in the block
@@ -102,7 +109,7 @@ class ConstrainedPcg {
   // its L by 3 x 3 node blocks (a node's three columns together: a ninth of the indices, and
   // the products in registers), which precondition() solves with: per node J, the inverse
   // of its lower-triangular diagonal block, and the blocks (I, J), I > J, below it
-  std::vector<Eigen::Matrix3d> diagonal_inverse_, below_;
+  std::vector<Block3f> diagonal_inverse_, below_;
   std::vector<int> below_start_, below_row_;
   std::vector<int> slot_;  // factor(): per node, its block's place in the column being built
   SparseMatrixd held_a_;

@@ -46,12 +46,18 @@ class CorotationalFem {
   void reset_rotations() noexcept;
   const std::vector<Eigen::Matrix3d>& rotations() const noexcept { return rotation_; }
 
-  // f += -sum R K0 (R^T x - X), at the current rotations
-  void add_elastic_force(const Eigen::VectorXd& x, Eigen::VectorXd& f) const noexcept;
+  // f += -sum R K0 (R^T x - X), at the current rotations; returns the elastic energy at x
+  // (as elastic_energy(x), from the same pass)
+  double add_elastic_force(const Eigen::VectorXd& x, Eigen::VectorXd& f) const noexcept;
   // 1/2 sum (R^T x - X)^T K0 (R^T x - X) [J]
   double elastic_energy(const Eigen::VectorXd& x) const noexcept;
   // K = sum R K0 R^T into k, which must be a copy of pattern() (its values are overwritten)
   void assemble_stiffness(SparseMatrixd& k) const noexcept;
+  // a step's terms at x: the rotations (when corotational), K into k and the elastic force
+  // added to f; returns the elastic energy. The same values as update_rotations,
+  // assemble_stiffness and add_elastic_force in turn, in one pass over 4-node elements
+  double assemble_step(const Eigen::VectorXd& x, bool corotational, SparseMatrixd& k,
+                       Eigen::VectorXd& f) noexcept;
   // the pattern of K (and of M + h^2 K): every 3 x 3 block two nodes of an element share
   const SparseMatrixd& pattern() const noexcept { return pattern_; }
   // the place of each diagonal entry in pattern().valuePtr()
@@ -79,6 +85,8 @@ class CorotationalFem {
   // per element, per node pair (a, b), per column c: where (3 n_a, 3 n_b + c) is stored
   std::vector<std::int32_t> block_offset_;  // (32 bits: half the bytes the assembly reads)
   double last_iterations_ = 0.0;
+
+  Eigen::Matrix3d deformation_gradient(std::size_t e, const Eigen::VectorXd& x) const noexcept;
 };
 
 // A x = b for a symmetric positive definite A of a fixed pattern, with some degrees of

@@ -102,6 +102,10 @@ class SoftBody {
 
   double kinetic_energy() const noexcept;
   double elastic_energy() const noexcept { return fem_.elastic_energy(x_); }
+  // the elastic energy the last step's guard took [J]: E at the step's end from the step's
+  // own quadratic model, E0 - f_el . dx + 1/2 dx^T K dx (exact for these elements: at the
+  // step's rotations E is quadratic in x), without another pass over the elements
+  double last_elastic_energy_j() const noexcept { return last_elastic_energy_j_; }
   double mass_kg() const noexcept { return fem_.lumped_mass().sum() / 3.0; }
 
   bool frozen() const noexcept { return frozen_; }
@@ -131,7 +135,9 @@ class SoftBody {
   SoftBodyDef def_;
   CorotationalFem fem_;
   Eigen::VectorXd x_, v_, f_ext_, force_, rhs_, v_next_;
-  Eigen::VectorXd v_prev_;  // the velocity before the last step (the warm start's trend)
+  Eigen::VectorXd x0_, elastic_force_, delta_, k_delta_;  // the step's work vectors
+  // the velocities before the last two steps (the warm start's trend)
+  Eigen::VectorXd v_prev_, v_prev2_;
   SparseMatrixd k_, a_;
   ConstrainedSolver solver_;
   ConstrainedPcg pcg_;
@@ -142,7 +148,7 @@ class SoftBody {
   bool frozen_ = false;
   std::uint64_t faults_ = 0, steps_ = 0;
   SoftFault last_fault_ = SoftFault::none;
-  double last_step_s_ = 0.0;
+  double last_step_s_ = 0.0, last_elastic_energy_j_ = 0.0;
   double last_step_ms_ = 0.0, last_assembly_ms_ = 0.0, last_solve_ms_ = 0.0;
   int last_pcg_iterations_ = 0;
   std::uint64_t pcg_fallbacks_ = 0;
