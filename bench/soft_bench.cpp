@@ -2,8 +2,9 @@
 //
 // The body: a block of 5 mm Kuhn-split cells (6 linear tets each) fixed at its base, under
 // gravity, pressed on its top by a force that swings at 5 Hz (a palpating hand), stepped at
-// the 1 ms physics step: every timed step is a new solve, never a settled one. Its material
-// is tissue (E = 10 kPa, liver-like) or stiff (1 MPa), nu = 0.45, 1000 kg/m^3.
+// the 1 ms physics step (and 5 ms: 200 Hz): every timed step is a new solve, never a
+// settled one. Its material is tissue (E = 10 kPa, liver-like) or stiff (1 MPa), nu = 0.45,
+// 1000 kg/m^3.
 // Counters: elements, nodes, the PCG's iterations per step, the step's parts, and the
 // incomplete Cholesky factorizations made over the run (refreshes).
 // Goal (issue 15): one step of a 10,000-element body at or below 5 ms on one core.
@@ -41,7 +42,8 @@ void BM_SoftStep(benchmark::State& state) {
   const double youngs = static_cast<double>(state.range(2));
   const double tolerance = std::pow(10.0, -static_cast<double>(state.range(3)));
   const auto preconditioner = static_cast<PcgPreconditioner>(state.range(4));
-  constexpr double kSpacing = 0.005, kStep = 1e-3;
+  constexpr double kSpacing = 0.005;
+  const double kStep = 1e-6 * static_cast<double>(state.range(5));
   const TetMesh mesh = hapto::engine::make_grid_tets(
       lines(cells[0], kSpacing), lines(cells[1], kSpacing), lines(cells[2], kSpacing));
   SoftBodyDef def;
@@ -95,20 +97,23 @@ void BM_SoftStep(benchmark::State& state) {
   state.counters["refreshes"] = static_cast<double>(body.preconditioner_refreshes());
 }
 
-// (size index, solver, E [Pa], -log10 of the PCG's tolerance, preconditioner); block
-// Jacobi (what the step used before the kept incomplete Cholesky) beside the default; the
-// factorization only up to 10k elements (30k: seconds a step)
+// (size index, solver, E [Pa], -log10 of the PCG's tolerance, preconditioner, step [us]);
+// block Jacobi (what the step used before the kept incomplete Cholesky) beside the
+// default; the factorization only up to 10k elements (30k: seconds a step); the 10k body
+// also at the 5 ms step of a 200 Hz physics rate
 void soft_step_args(benchmark::internal::Benchmark* b) {
   const int pcg = static_cast<int>(SoftSolver::pcg);
   const int ic = static_cast<int>(PcgPreconditioner::incomplete_cholesky);
   const int jacobi = static_cast<int>(PcgPreconditioner::block_jacobi);
   for (int size = 0; size < 4; ++size)
     for (int youngs : {10000, 1000000}) {
-      b->Args({size, pcg, youngs, 6, ic});
-      b->Args({size, pcg, youngs, 6, jacobi});
-      if (size == 1)
-        for (int t : {4, 8}) b->Args({size, pcg, youngs, t, ic});
-      if (size < 2) b->Args({size, static_cast<int>(SoftSolver::direct), youngs, 6, ic});
+      b->Args({size, pcg, youngs, 6, ic, 1000});
+      b->Args({size, pcg, youngs, 6, jacobi, 1000});
+      if (size == 1) {
+        for (int t : {4, 8}) b->Args({size, pcg, youngs, t, ic, 1000});
+        b->Args({size, pcg, youngs, 6, ic, 5000});
+      }
+      if (size < 2) b->Args({size, static_cast<int>(SoftSolver::direct), youngs, 6, ic, 1000});
     }
 }
 BENCHMARK(BM_SoftStep)->Apply(soft_step_args)->Unit(benchmark::kMillisecond);

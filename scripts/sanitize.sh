@@ -91,7 +91,12 @@ else
   # the soft-haptics tests run the same loop and coupling here), and the palpation scans,
   # the 3 x 3 command test's and the example's presses (1-3 minutes each in the normal
   # pass: up to 130 presses, 7,000 soft steps; the refusals run here, and the
-  # soft-haptics tests the same loop and coupling)
+  # soft-haptics tests the same loop and coupling), and five soft tests of 45-105 s here
+  # whose paths shorter ones run under ASan: the virtual-time recording of the block (the
+  # frozen-mid-press recording replays a soft scene, the corrupt-recording test reads its
+  # records), the block dropped on a box (the block resting on a closed mesh), the capture's
+  # run summary (the capture's dented frames), the organ resting on its tray and the hand's
+  # Boussinesq dent (the soft-contact and soft-haptics tests step and load the same bodies)
   ctest --output-on-failure -j"$jobs" \
-        -E "PalpationFinds|PalpateCommand\\.Writes|Example\\.Palpation|Outputs\\.EveryReport|DeviceSafety\\.EveryAcceptedDeviceModel|PassivityScene\\.WallScene|SoftHertz|SoftHaptics\\.HeldAtADepth|SoftHaptics\\.ASlowSlide|SoftStability|Example\\.Assembly|View\\.ThePointer|View\\.ATake|View\\.BothDevices|install_|HapticTick|AllocateNothing|Experiment|GravityCompensation|EnergyBalance|MainJob|Robustness|AssimpTestModels|Million|RealTime|ThreadKeeps|GraspedBodyEnergy|PassivityDevice\\.DeltaAxes|SerialLink|HaptoRunDrives|Cli\\.Capture|CapturePhysics|Cli\\.Eval"
+        -E "PalpationFinds|SoftHaptics\\.AVirtualTimeRecordingOfTheBlock|SoftContact\\.ABlockDroppedOnABox|CaptureSoft\\.TheRunSummary|SceneSoft\\.AnOrganHeldByNothing|SoftRuntime\\.TheHandDentsTheBlock|PalpateCommand\\.Writes|Example\\.Palpation|Outputs\\.EveryReport|DeviceSafety\\.EveryAcceptedDeviceModel|PassivityScene\\.WallScene|SoftHertz|SoftHaptics\\.HeldAtADepth|SoftHaptics\\.ASlowSlide|SoftStability|Example\\.Assembly|View\\.ThePointer|View\\.ATake|View\\.BothDevices|install_|HapticTick|AllocateNothing|Experiment|GravityCompensation|EnergyBalance|MainJob|Robustness|AssimpTestModels|Million|RealTime|ThreadKeeps|GraspedBodyEnergy|PassivityDevice\\.DeltaAxes|SerialLink|HaptoRunDrives|Cli\\.Capture|CapturePhysics|Cli\\.Eval"
 fi

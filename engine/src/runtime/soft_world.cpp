@@ -24,7 +24,8 @@ SoftWorld::SoftWorld(const SceneModel& scene) : step_time_(std::make_unique<Dura
     b.body = make_soft_body(*m);
     b.world_object = scene.objects[static_cast<std::size_t>(m->scene_object)].world_index;
     b.node_f.assign(m->mesh.node_count(), Eigen::Vector3d::Zero());
-    b.load = Eigen::VectorXd::Zero(3 * static_cast<Eigen::Index>(m->mesh.node_count()));
+    for (Eigen::VectorXd& load : b.loads)
+      load = Eigen::VectorXd::Zero(3 * static_cast<Eigen::Index>(m->mesh.node_count()));
     bodies_.push_back(std::move(b));
   }
   for (std::size_t i = 0; i < bodies_.size(); ++i) {
@@ -157,33 +158,38 @@ void SoftWorld::locate_point(const Body& b, const Eigen::Vector3d& p_W, std::uin
 
 void SoftWorld::update_contact_models(Body& b) noexcept {
   // C = h^2 m^T A^-1 w: the contact point's (m) response to the load patch (w), from 3
-  // solves with the step's matrix, each warm started from the last; symmetrised (the
-  // transpose is the patch's response to a load at the point, equal by reciprocity when
-  // m = w), which leaves its normal part as it is
+  // solves with the step's matrix (together: one pass over it per iteration for all
+  // three), each warm started from the last; symmetrised (the transpose is the patch's
+  // response to a load at the point, equal by reciprocity when m = w), which leaves its
+  // normal part as it is
   const double h = b.body->last_step_s();
   for (HandLoad& hl : b.hands) {
     hl.model.valid = false;
     hl.model.force_on_hand_n.setZero();
     if (hl.nodes.empty()) continue;
-    bool ok = true;
-    for (int k = 0; k < 3 && ok; ++k) {
-      b.load.setZero();
+    const Eigen::VectorXd* loads[3];
+    Eigen::VectorXd* responses[3];
+    for (int k = 0; k < 3; ++k) {
+      Eigen::VectorXd& load = b.loads[static_cast<std::size_t>(k)];
+      load.setZero();
       for (std::size_t j = 0; j < hl.nodes.size(); ++j)
-        b.load[3 * static_cast<Eigen::Index>(hl.nodes[j]) + k] = h * h * hl.weights[j];
-      Eigen::VectorXd& u = hl.response[static_cast<std::size_t>(k)];
-      ok = b.body->solve_step_system(b.load, u);
-      // measured at the contact point (or, without its triangle, over the patch)
-      const bool point = !hl.point_nodes.empty();
-      const auto& nodes = point ? hl.point_nodes : hl.nodes;
-      const auto& weights = point ? hl.point_weights : hl.weights;
-      for (int row = 0; row < 3 && ok; ++row) {
+        load[3 * static_cast<Eigen::Index>(hl.nodes[j]) + k] = h * h * hl.weights[j];
+      loads[k] = &load;
+      responses[k] = &hl.response[static_cast<std::size_t>(k)];
+    }
+    if (!b.body->solve_step_systems(loads, responses, 3)) continue;
+    // measured at the contact point (or, without its triangle, over the patch)
+    const bool point = !hl.point_nodes.empty();
+    const auto& nodes = point ? hl.point_nodes : hl.nodes;
+    const auto& weights = point ? hl.point_weights : hl.weights;
+    for (int k = 0; k < 3; ++k)
+      for (int row = 0; row < 3; ++row) {
         double c = 0.0;
         for (std::size_t j = 0; j < nodes.size(); ++j)
-          c += weights[j] * u[3 * static_cast<Eigen::Index>(nodes[j]) + row];
+          c += weights[j] * (*responses[k])[3 * static_cast<Eigen::Index>(nodes[j]) + row];
         hl.model.compliance_m_per_n(row, k) = c;
       }
-    }
-    if (!ok || !hl.model.compliance_m_per_n.allFinite()) continue;
+    if (!hl.model.compliance_m_per_n.allFinite()) continue;
     const Eigen::Matrix3d c = hl.model.compliance_m_per_n;
     hl.model.compliance_m_per_n = 0.5 * (c + c.transpose());
     hl.model.force_on_hand_n = hl.force_on_hand;

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 
 #include <Eigen/Cholesky>
 
@@ -62,7 +63,7 @@ void ConstrainedPcg::prepare(const SparseMatrixd& pattern) {
   }
   block_inverse_.assign(static_cast<std::size_t>(nodes), Eigen::Matrix3d::Identity());
   free_ = Eigen::VectorXd::Ones(size_);
-  r_ = z_ = p_ = q_ = t_ = Eigen::VectorXd::Zero(size_);
+  for (Column& c : columns_) c.r = c.z = c.p = c.q = c.t = Eigen::VectorXd::Zero(size_);
   normal_nodes_.reserve(static_cast<std::size_t>(nodes));
   normals_.reserve(static_cast<std::size_t>(nodes));
   held_a_ = pattern;
@@ -109,39 +110,70 @@ void ConstrainedPcg::filter(Eigen::VectorXd& v) const noexcept {
   }
 }
 
-double ConstrainedPcg::product(const SparseMatrixd& a, const Eigen::VectorXd& p,
-                               Eigen::VectorXd& q) const noexcept {
-  if (!node_blocks_ || size_ > 3 * kNodeBlockProductMaxNodes) {
-    // (A is symmetric: A^T p reads each stored column once and writes one entry, where
-    // A p would scatter into q)
-    q.noalias() = a.transpose() * p;
-    return p.dot(q);
-  }
+namespace {
+
+// q_c = A p_c for C columns by node blocks, one pass over A; pq[c] = p_c . q_c. Each
+// column's arithmetic is what one column alone does, in the same order (bit for bit)
+template <int C>
+void node_block_product(const Eigen::SparseMatrix<double>& a, const Eigen::VectorXd* const* p,
+                        Eigen::VectorXd* const* q, double* pq) noexcept {
   const int* outer = a.outerIndexPtr();
   const int* inner = a.innerIndexPtr();
   const double* values = a.valuePtr();
-  const double* pv = p.data();
-  const Eigen::Index nodes = size_ / 3;
-  double pq = 0.0;
+  const double* pv[C];
+  double* qv[C];
+  for (int c = 0; c < C; ++c) {
+    pv[c] = p[c]->data();
+    qv[c] = q[c]->data();
+    pq[c] = 0.0;
+  }
+  const Eigen::Index nodes = a.rows() / 3;
   for (Eigen::Index j = 0; j < nodes; ++j) {
     const int first = outer[3 * j], count = outer[3 * j + 1] - first;
     const double* c0 = values + first;
     const double* c1 = values + outer[3 * j + 1];
     const double* c2 = values + outer[3 * j + 2];
     const int* rows = inner + first;
-    double s0 = 0.0, s1 = 0.0, s2 = 0.0;
-    for (int k = 0; k < count; k += 3) {
-      const double* pk = pv + rows[k];
-      s0 += c0[k] * pk[0] + c0[k + 1] * pk[1] + c0[k + 2] * pk[2];
-      s1 += c1[k] * pk[0] + c1[k + 1] * pk[1] + c1[k + 2] * pk[2];
-      s2 += c2[k] * pk[0] + c2[k + 1] * pk[1] + c2[k + 2] * pk[2];
+    double s[C][3] = {};
+    for (int k = 0; k < count; k += 3)
+      for (int c = 0; c < C; ++c) {
+        const double* pk = pv[c] + rows[k];
+        s[c][0] += c0[k] * pk[0] + c0[k + 1] * pk[1] + c0[k + 2] * pk[2];
+        s[c][1] += c1[k] * pk[0] + c1[k + 1] * pk[1] + c1[k + 2] * pk[2];
+        s[c][2] += c2[k] * pk[0] + c2[k + 1] * pk[1] + c2[k + 2] * pk[2];
+      }
+    for (int c = 0; c < C; ++c) {
+      qv[c][3 * j] = s[c][0];
+      qv[c][3 * j + 1] = s[c][1];
+      qv[c][3 * j + 2] = s[c][2];
+      pq[c] += pv[c][3 * j] * s[c][0] + pv[c][3 * j + 1] * s[c][1] + pv[c][3 * j + 2] * s[c][2];
     }
-    q[3 * j] = s0;
-    q[3 * j + 1] = s1;
-    q[3 * j + 2] = s2;
-    pq += pv[3 * j] * s0 + pv[3 * j + 1] * s1 + pv[3 * j + 2] * s2;
   }
-  return pq;
+}
+
+}  // namespace
+
+void ConstrainedPcg::product(const SparseMatrixd& a, const Eigen::VectorXd* const* p,
+                             Eigen::VectorXd* const* q, int count, double* pq) const noexcept {
+  if (!node_blocks_ || size_ > 3 * kNodeBlockProductMaxNodes) {
+    for (int c = 0; c < count; ++c) {
+      // (A is symmetric: A^T p reads each stored column once and writes one entry, where
+      // A p would scatter into q)
+      q[c]->noalias() = a.transpose() * *p[c];
+      pq[c] = p[c]->dot(*q[c]);
+    }
+    return;
+  }
+  switch (count) {
+    case 0:
+      return;
+    case 1:
+      return node_block_product<1>(a, p, q, pq);
+    case 2:
+      return node_block_product<2>(a, p, q, pq);
+    default:
+      return node_block_product<3>(a, p, q, pq);
+  }
 }
 
 bool ConstrainedPcg::factor(const SparseMatrixd& a) noexcept {
@@ -159,10 +191,77 @@ bool ConstrainedPcg::factor(const SparseMatrixd& a) noexcept {
     ic_.factorize(held_a_);
     factored_ = ic_.info() == Eigen::Success && ic_.matrixL().coeffs().allFinite();
     if (factored_) block_factor();
+    if (factored_) factor_coarse();
   } catch (...) {
     factored_ = false;  // out of memory: block Jacobi
   }
   return factored_;
+}
+
+void ConstrainedPcg::set_coarse_groups(const Eigen::VectorXd& positions, double size_m) {
+  const Eigen::Index nodes = positions.size() / 3;
+  group_.assign(static_cast<std::size_t>(nodes), -1);
+  groups_ = 0;
+  coarse_ = false;
+  if (!(size_m > 0.0) || !std::isfinite(size_m) || nodes == 0 || nodes * 3 != size_) return;
+  Eigen::Vector3d lo = positions.segment<3>(0);
+  for (Eigen::Index n = 0; n < nodes; ++n) lo = lo.cwiseMin(positions.segment<3>(3 * n));
+  std::map<std::array<long, 3>, int> index;
+  for (Eigen::Index n = 0; n < nodes; ++n) {
+    const Eigen::Vector3d c = (positions.segment<3>(3 * n) - lo) / size_m;
+    const std::array<long, 3> key = {static_cast<long>(c.x()), static_cast<long>(c.y()),
+                                     static_cast<long>(c.z())};
+    const auto it = index.emplace(key, static_cast<int>(index.size())).first;
+    group_[static_cast<std::size_t>(n)] = it->second;
+  }
+  if (index.size() > static_cast<std::size_t>(kMaxCoarseGroups)) {
+    group_.clear();  // (its dense factor would cost more than it saves)
+    return;
+  }
+  groups_ = static_cast<int>(index.size());
+  coarse_r_ = Eigen::VectorXd::Zero(3 * groups_);
+}
+
+void ConstrainedPcg::factor_coarse() {
+  coarse_ = false;
+  if (groups_ == 0) return;
+  // A_c = P^T F A F P, P: each free node moves with its group's translation
+  Eigen::MatrixXd ac = Eigen::MatrixXd::Zero(3 * groups_, 3 * groups_);
+  const int* outer = held_a_.outerIndexPtr();
+  const int* inner = held_a_.innerIndexPtr();
+  const double* values = held_a_.valuePtr();
+  for (Eigen::Index col = 0; col < size_; ++col) {
+    if (free_[col] == 0.0) continue;
+    const int gc = group_[static_cast<std::size_t>(col / 3)];
+    for (int i = outer[col]; i < outer[col + 1]; ++i) {
+      const Eigen::Index row = inner[i];
+      if (free_[row] == 0.0) continue;
+      ac(3 * group_[static_cast<std::size_t>(row / 3)] + row % 3, 3 * gc + col % 3) += values[i];
+    }
+  }
+  for (Eigen::Index i = 0; i < ac.rows(); ++i)
+    if (ac(i, i) == 0.0) ac(i, i) = 1.0;  // a group of held nodes only
+  coarse_llt_.compute(ac);
+  coarse_ = coarse_llt_.info() == Eigen::Success;
+}
+
+double ConstrainedPcg::add_coarse(const Eigen::VectorXd& r, Eigen::VectorXd& z) noexcept {
+  coarse_r_.setZero();
+  const Eigen::Index nodes = size_ / 3;
+  for (Eigen::Index n = 0; n < nodes; ++n)
+    coarse_r_.segment<3>(3 * group_[static_cast<std::size_t>(n)]) += r.segment<3>(3 * n);
+  const double* f = free_.data();
+  coarse_llt_.solveInPlace(coarse_r_);  // (now the coarse correction)
+  double dot = 0.0;
+  for (Eigen::Index n = 0; n < nodes; ++n) {
+    const auto c = coarse_r_.segment<3>(3 * group_[static_cast<std::size_t>(n)]);
+    for (int k = 0; k < 3; ++k) {
+      const double dz = f[3 * n + k] * c[k];
+      z[3 * n + k] += dz;
+      dot += r[3 * n + k] * dz;
+    }
+  }
+  return dot;
 }
 
 bool ConstrainedPcg::invert_blocks(const SparseMatrixd& a) noexcept {
@@ -230,91 +329,143 @@ void ConstrainedPcg::block_factor() {
   }
 }
 
-void ConstrainedPcg::block_solve(Eigen::VectorXd& z) const noexcept {
-  // (the blocks in single precision: half the bytes, and each solve streams them twice; the
-  // arithmetic stays double, and both sweeps use the same blocks, so the preconditioner is
-  // still the symmetric (L L^T)^-1 of the rounded factor)
-  const int nodes = static_cast<int>(diagonal_inverse_.size());
-  double* y = z.data();
+namespace {
+
+// z_c <- L^-T L^-1 z_c for C columns, one pass over the blocks each way; each column's
+// arithmetic is what one column alone does (bit for bit). The blocks are in single
+// precision (half the bytes, and each solve streams them twice); the arithmetic stays
+// double, and both sweeps use the same blocks, so the preconditioner is still the
+// symmetric (L L^T)^-1 of the rounded factor
+template <int C>
+void node_block_solve(const std::vector<ConstrainedPcg::Block3f>& diagonal_inverse,
+                      const std::vector<ConstrainedPcg::Block3f>& below,
+                      const std::vector<int>& below_start, const std::vector<int>& below_row,
+                      Eigen::VectorXd* const* z) noexcept {
+  const int nodes = static_cast<int>(diagonal_inverse.size());
+  double* y[C];
+  for (int c = 0; c < C; ++c) y[c] = z[c]->data();
   for (int j = 0; j < nodes; ++j) {  // L y = z, by columns
-    double* yj = y + 3 * j;
-    const float* d = diagonal_inverse_[static_cast<std::size_t>(j)].m;
-    const double y0 = d[0] * yj[0] + d[3] * yj[1] + d[6] * yj[2];
-    const double y1 = d[1] * yj[0] + d[4] * yj[1] + d[7] * yj[2];
-    const double y2 = d[2] * yj[0] + d[5] * yj[1] + d[8] * yj[2];
-    yj[0] = y0;
-    yj[1] = y1;
-    yj[2] = y2;
-    const int end = below_start_[static_cast<std::size_t>(j) + 1];
-    for (int k = below_start_[static_cast<std::size_t>(j)]; k < end; ++k) {
-      const float* b = below_[static_cast<std::size_t>(k)].m;
-      double* yr = y + 3 * below_row_[static_cast<std::size_t>(k)];
-      yr[0] -= b[0] * y0 + b[3] * y1 + b[6] * y2;
-      yr[1] -= b[1] * y0 + b[4] * y1 + b[7] * y2;
-      yr[2] -= b[2] * y0 + b[5] * y1 + b[8] * y2;
+    const float* d = diagonal_inverse[static_cast<std::size_t>(j)].m;
+    double yj[C][3];
+    for (int c = 0; c < C; ++c) {
+      double* v = y[c] + 3 * j;
+      yj[c][0] = d[0] * v[0] + d[3] * v[1] + d[6] * v[2];
+      yj[c][1] = d[1] * v[0] + d[4] * v[1] + d[7] * v[2];
+      yj[c][2] = d[2] * v[0] + d[5] * v[1] + d[8] * v[2];
+      v[0] = yj[c][0];
+      v[1] = yj[c][1];
+      v[2] = yj[c][2];
+    }
+    const int end = below_start[static_cast<std::size_t>(j) + 1];
+    for (int k = below_start[static_cast<std::size_t>(j)]; k < end; ++k) {
+      const float* b = below[static_cast<std::size_t>(k)].m;
+      const int row = 3 * below_row[static_cast<std::size_t>(k)];
+      for (int c = 0; c < C; ++c) {
+        double* yr = y[c] + row;
+        yr[0] -= b[0] * yj[c][0] + b[3] * yj[c][1] + b[6] * yj[c][2];
+        yr[1] -= b[1] * yj[c][0] + b[4] * yj[c][1] + b[7] * yj[c][2];
+        yr[2] -= b[2] * yj[c][0] + b[5] * yj[c][1] + b[8] * yj[c][2];
+      }
     }
   }
   for (int j = nodes - 1; j >= 0; --j) {  // L^T z = y, by the same columns
-    double* yj = y + 3 * j;
-    double y0 = yj[0], y1 = yj[1], y2 = yj[2];
-    const int end = below_start_[static_cast<std::size_t>(j) + 1];
-    for (int k = below_start_[static_cast<std::size_t>(j)]; k < end; ++k) {
-      const float* b = below_[static_cast<std::size_t>(k)].m;
-      const double* yr = y + 3 * below_row_[static_cast<std::size_t>(k)];
-      y0 -= b[0] * yr[0] + b[1] * yr[1] + b[2] * yr[2];
-      y1 -= b[3] * yr[0] + b[4] * yr[1] + b[5] * yr[2];
-      y2 -= b[6] * yr[0] + b[7] * yr[1] + b[8] * yr[2];
+    double yj[C][3];
+    for (int c = 0; c < C; ++c)
+      for (int i = 0; i < 3; ++i) yj[c][i] = y[c][3 * j + i];
+    const int end = below_start[static_cast<std::size_t>(j) + 1];
+    for (int k = below_start[static_cast<std::size_t>(j)]; k < end; ++k) {
+      const float* b = below[static_cast<std::size_t>(k)].m;
+      const int row = 3 * below_row[static_cast<std::size_t>(k)];
+      for (int c = 0; c < C; ++c) {
+        const double* yr = y[c] + row;
+        yj[c][0] -= b[0] * yr[0] + b[1] * yr[1] + b[2] * yr[2];
+        yj[c][1] -= b[3] * yr[0] + b[4] * yr[1] + b[5] * yr[2];
+        yj[c][2] -= b[6] * yr[0] + b[7] * yr[1] + b[8] * yr[2];
+      }
     }
-    const float* d = diagonal_inverse_[static_cast<std::size_t>(j)].m;  // D^-T
-    yj[0] = d[0] * y0 + d[1] * y1 + d[2] * y2;
-    yj[1] = d[3] * y0 + d[4] * y1 + d[5] * y2;
-    yj[2] = d[6] * y0 + d[7] * y1 + d[8] * y2;
+    const float* d = diagonal_inverse[static_cast<std::size_t>(j)].m;  // D^-T
+    for (int c = 0; c < C; ++c) {
+      double* v = y[c] + 3 * j;
+      v[0] = d[0] * yj[c][0] + d[1] * yj[c][1] + d[2] * yj[c][2];
+      v[1] = d[3] * yj[c][0] + d[4] * yj[c][1] + d[5] * yj[c][2];
+      v[2] = d[6] * yj[c][0] + d[7] * yj[c][1] + d[8] * yj[c][2];
+    }
   }
 }
 
-double ConstrainedPcg::precondition(const Eigen::VectorXd& r, Eigen::VectorXd& z,
-                                   bool ic) noexcept {
+}  // namespace
+
+void ConstrainedPcg::block_solve(Eigen::VectorXd* const* z, int count) const noexcept {
+  switch (count) {
+    case 0:
+      return;
+    case 1:
+      return node_block_solve<1>(diagonal_inverse_, below_, below_start_, below_row_, z);
+    case 2:
+      return node_block_solve<2>(diagonal_inverse_, below_, below_start_, below_row_, z);
+    default:
+      return node_block_solve<3>(diagonal_inverse_, below_, below_start_, below_row_, z);
+  }
+}
+
+void ConstrainedPcg::precondition(Column* const* columns, int count, bool ic, double* rz) noexcept {
   const Eigen::Index n = size_;
   const double* f = free_.data();
-  const double* rv = r.data();
-  double* zv = z.data();
-  double rz = 0.0;
   if (ic) {
     // z = S L^-T L^-1 S r, Eigen's IncompleteCholesky::solve by node blocks and without its
     // temporaries (natural ordering: no permutation), the held entries then set to 0
     const double* scale = ic_.scalingS().data();
-    for (Eigen::Index i = 0; i < n; ++i) zv[i] = scale[i] * rv[i];
-    block_solve(z);
-    for (Eigen::Index i = 0; i < n; ++i) {
-      zv[i] *= scale[i] * f[i];
-      rz += rv[i] * zv[i];
+    Eigen::VectorXd* z[kMaxColumns] = {};
+    for (int c = 0; c < count; ++c) {
+      const double* rv = columns[c]->r.data();
+      double* zv = columns[c]->z.data();
+      for (Eigen::Index i = 0; i < n; ++i) zv[i] = scale[i] * rv[i];
+      z[c] = &columns[c]->z;
+    }
+    block_solve(z, count);
+    for (int c = 0; c < count; ++c) {
+      const double* rv = columns[c]->r.data();
+      double* zv = columns[c]->z.data();
+      double dot = 0.0;
+      for (Eigen::Index i = 0; i < n; ++i) {
+        zv[i] *= scale[i] * f[i];
+        dot += rv[i] * zv[i];
+      }
+      rz[c] = dot;
+      if (coarse_) rz[c] += add_coarse(columns[c]->r, columns[c]->z);
     }
   } else {
-    for (std::size_t node = 0; node < block_inverse_.size(); ++node) {
-      const Eigen::Index i = static_cast<Eigen::Index>(3 * node);
-      z.segment<3>(i).noalias() = block_inverse_[node] * r.segment<3>(i);
-      for (Eigen::Index k = i; k < i + 3; ++k) {
-        zv[k] *= f[k];
-        rz += rv[k] * zv[k];
+    for (int c = 0; c < count; ++c) {
+      const Eigen::VectorXd& r = columns[c]->r;
+      Eigen::VectorXd& z = columns[c]->z;
+      double dot = 0.0;
+      for (std::size_t node = 0; node < block_inverse_.size(); ++node) {
+        const Eigen::Index i = static_cast<Eigen::Index>(3 * node);
+        z.segment<3>(i).noalias() = block_inverse_[node] * r.segment<3>(i);
+        for (Eigen::Index k = i; k < i + 3; ++k) {
+          z[k] *= f[k];
+          dot += r[k] * z[k];
+        }
       }
+      rz[c] = dot;
     }
   }
   // the normals last: r has no part along them, so r . z is as it was
-  for (std::size_t k = 0; k < normal_nodes_.size(); ++k) {
-    auto s = z.segment<3>(3 * static_cast<Eigen::Index>(normal_nodes_[k]));
-    s -= normals_[k] * normals_[k].dot(s);
-  }
-  return rz;
+  for (int c = 0; c < count; ++c)
+    for (std::size_t k = 0; k < normal_nodes_.size(); ++k) {
+      auto s = columns[c]->z.segment<3>(3 * static_cast<Eigen::Index>(normal_nodes_[k]));
+      s -= normals_[k] * normals_[k].dot(s);
+    }
 }
 
-double ConstrainedPcg::update(double alpha, Eigen::VectorXd& x) noexcept {
+double ConstrainedPcg::update(Column& column, double alpha, Eigen::VectorXd& x) noexcept {
   // x += alpha p, r -= alpha F q (F: the filter; p is already in its range), and |r|^2
   const Eigen::Index n = size_;
   const double* f = free_.data();
-  const double* pv = p_.data();
-  const double* qv = q_.data();
+  const double* pv = column.p.data();
+  const double* qv = column.q.data();
   double* xv = x.data();
-  double* rv = r_.data();
+  double* rv = column.r.data();
   double rr = 0.0;
   for (Eigen::Index i = 0; i < n; ++i) {
     xv[i] += alpha * pv[i];
@@ -322,7 +473,7 @@ double ConstrainedPcg::update(double alpha, Eigen::VectorXd& x) noexcept {
     rr += rv[i] * rv[i];
   }
   for (std::size_t k = 0; k < normal_nodes_.size(); ++k) {
-    auto s = r_.segment<3>(3 * static_cast<Eigen::Index>(normal_nodes_[k]));
+    auto s = column.r.segment<3>(3 * static_cast<Eigen::Index>(normal_nodes_[k]));
     const double before = s.squaredNorm();
     s -= normals_[k] * normals_[k].dot(s);
     rr += s.squaredNorm() - before;
@@ -332,44 +483,107 @@ double ConstrainedPcg::update(double alpha, Eigen::VectorXd& x) noexcept {
 
 PcgResult ConstrainedPcg::solve(const SparseMatrixd& a, const Eigen::VectorXd& b,
                                 Eigen::VectorXd& x, const PcgDef& def) noexcept {
+  const Eigen::VectorXd* bs[1] = {&b};
+  Eigen::VectorXd* xs[1] = {&x};
   PcgResult out;
-  if (a.rows() != size_ || b.size() != size_ || x.size() != size_) return out;
-  const bool ic = factored_ && def.preconditioner == PcgPreconditioner::incomplete_cholesky;
-  if (!ic && !invert_blocks(a)) return out;
-  filter(x);
-  // r = b - A x on the free entries (x is 0 on the held ones, so they add nothing)
-  product(a, x, q_);
-  r_ = b - q_;
-  filter(r_);
-  t_ = b;
-  filter(t_);
-  const double b_norm = t_.norm();
-  if (!std::isfinite(b_norm) || !r_.allFinite()) return out;
-  if (b_norm == 0.0) {
-    x.setZero();
-    out.converged = true;
-    return out;
-  }
-  const double goal = def.tolerance * b_norm;
-  double r_norm = r_.norm();
-  double rz = precondition(r_, z_, ic);
-  p_ = z_;
-  while (r_norm > goal && out.iterations < def.max_iterations) {
-    // (p is in the filter's range, so p . F A p = p . A p: q is filtered in update())
-    const double pq = product(a, p_, q_);
-    if (!(pq > 0.0) || !std::isfinite(pq)) break;  // not positive definite, or not finite
-    const double alpha = rz / pq;
-    r_norm = update(alpha, x);
-    ++out.iterations;
-    if (r_norm <= goal) break;
-    const double rz_next = precondition(r_, z_, ic);
-    const double beta = rz_next / rz;
-    p_ = z_ + beta * p_;
-    rz = rz_next;
-  }
-  out.relative_residual = r_norm / b_norm;
-  out.converged = r_norm <= goal && x.allFinite();
+  solve(a, bs, xs, 1, def, &out);
   return out;
+}
+
+void ConstrainedPcg::solve(const SparseMatrixd& a, const Eigen::VectorXd* const* b,
+                           Eigen::VectorXd* const* x, int count, const PcgDef& def,
+                           PcgResult* out) noexcept {
+  for (int c = 0; c < count; ++c) out[c] = PcgResult{};
+  if (count < 1 || count > kMaxColumns || a.rows() != size_) return;
+  for (int c = 0; c < count; ++c)
+    if (b[c]->size() != size_ || x[c]->size() != size_) return;
+  const bool ic = factored_ && def.preconditioner == PcgPreconditioner::incomplete_cholesky;
+  if (!ic && !invert_blocks(a)) return;
+  // each column: r = b - A x on the free entries (x is 0 on the held ones, so they add
+  // nothing), and its goal; the ones not done yet stay in `live`
+  double goal[kMaxColumns] = {}, b_norm[kMaxColumns] = {}, r_norm[kMaxColumns] = {};
+  double rz[kMaxColumns] = {};
+  double dots[kMaxColumns] = {};
+  bool started[kMaxColumns] = {};
+  int live_index[kMaxColumns] = {}, live = 0;
+  Column* cols[kMaxColumns] = {};
+  const Eigen::VectorXd* in[kMaxColumns] = {};
+  Eigen::VectorXd* result[kMaxColumns] = {};
+  for (int c = 0; c < count; ++c) {
+    filter(*x[c]);
+    in[c] = x[c];
+    result[c] = &columns_[static_cast<std::size_t>(c)].q;
+  }
+  product(a, in, result, count, dots);
+  for (int c = 0; c < count; ++c) {
+    Column& col = columns_[static_cast<std::size_t>(c)];
+    col.r = *b[c] - col.q;
+    filter(col.r);
+    col.t = *b[c];
+    filter(col.t);
+    b_norm[c] = col.t.norm();
+    if (!std::isfinite(b_norm[c]) || !col.r.allFinite()) continue;
+    if (b_norm[c] == 0.0) {
+      x[c]->setZero();
+      out[c].converged = true;
+      continue;
+    }
+    goal[c] = def.tolerance * b_norm[c];
+    r_norm[c] = col.r.norm();
+    started[c] = true;
+    live_index[live++] = c;
+  }
+  // the first search directions
+  for (int k = 0; k < live; ++k) cols[k] = &columns_[static_cast<std::size_t>(live_index[k])];
+  precondition(cols, live, ic, dots);
+  for (int k = 0; k < live; ++k) {
+    rz[live_index[k]] = dots[k];
+    cols[k]->p = cols[k]->z;
+  }
+  // (a column leaves when it converges, breaks down or runs out of iterations: the others
+  // go on as they would alone)
+  const auto keep = [&](auto still) {
+    int kept = 0;
+    for (int k = 0; k < live; ++k)
+      if (still(live_index[k])) live_index[kept++] = live_index[k];
+    live = kept;
+    for (int k = 0; k < live; ++k) cols[k] = &columns_[static_cast<std::size_t>(live_index[k])];
+  };
+  keep([&](int c) { return r_norm[c] > goal[c] && out[c].iterations < def.max_iterations; });
+  while (live > 0) {
+    // (p is in the filter's range, so p . F A p = p . A p: q is filtered in update())
+    for (int k = 0; k < live; ++k) {
+      in[k] = &cols[k]->p;
+      result[k] = &cols[k]->q;
+    }
+    product(a, in, result, live, dots);
+    bool broke[kMaxColumns] = {};
+    for (int k = 0; k < live; ++k) {
+      const int c = live_index[k];
+      const double pq = dots[k];
+      if (!(pq > 0.0) || !std::isfinite(pq)) {  // not positive definite, or not finite
+        broke[c] = true;
+        continue;
+      }
+      r_norm[c] = update(*cols[k], rz[c] / pq, *x[c]);
+      ++out[c].iterations;
+    }
+    keep([&](int c) { return !broke[c] && r_norm[c] > goal[c]; });
+    if (live == 0) break;
+    precondition(cols, live, ic, dots);
+    for (int k = 0; k < live; ++k) {
+      const int c = live_index[k];
+      const double beta = dots[k] / rz[c];
+      cols[k]->p = cols[k]->z + beta * cols[k]->p;
+      rz[c] = dots[k];
+    }
+    keep([&](int c) { return out[c].iterations < def.max_iterations; });
+  }
+  for (int c = 0; c < count; ++c) {
+    if (!started[c]) continue;
+    out[c].relative_residual = r_norm[c] / b_norm[c];
+    out[c].converged = r_norm[c] <= goal[c] && x[c]->allFinite();
+  }
 }
 
 }  // namespace hapto::engine

@@ -345,8 +345,8 @@ void CorotationalFem::assemble_stiffness(SparseMatrixd& k) const noexcept {
   }
 }
 
-double CorotationalFem::assemble_step(const Eigen::VectorXd& x, bool corotational,
-                                      SparseMatrixd& k, Eigen::VectorXd& f) noexcept {
+double CorotationalFem::assemble_step(const Eigen::VectorXd& x, bool corotational, SparseMatrixd& k,
+                                      Eigen::VectorXd& f) noexcept {
   if (mesh_.nodes_per_element() != TetMesh::kLinear) {
     if (corotational) update_rotations(x);
     assemble_stiffness(k);
@@ -372,8 +372,7 @@ double CorotationalFem::assemble_step(const Eigen::VectorXd& x, bool corotationa
     energy += 0.5 * p.cwiseProduct(h).sum();
     const Eigen::Matrix3d rp = r * p;
     const auto el = mesh_.element(e);
-    for (int a = 0; a < TetMesh::kLinear; ++a)
-      f.segment<3>(3 * el[a]).noalias() -= rp * t.g.col(a);
+    for (int a = 0; a < TetMesh::kLinear; ++a) f.segment<3>(3 * el[a]).noalias() -= rp * t.g.col(a);
   }
   if (corotational)
     last_iterations_ = static_cast<double>(iterations) /

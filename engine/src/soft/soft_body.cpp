@@ -71,11 +71,20 @@ SoftBody::SoftBody(TetMesh mesh, const SoftBodyDef& def)
     throw InputError(def_.name, 0, 0, "pcg.tolerance", "must be finite and > 0");
   if (def_.pcg.max_iterations < 1)
     throw InputError(def_.name, 0, 0, "pcg.max_iterations", "must be at least 1");
+  if (!(def_.pcg.coarse_group_cells >= 0.0) || !std::isfinite(def_.pcg.coarse_group_cells))
+    throw InputError(def_.name, 0, 0, "pcg.coarse_group_cells", "must be finite and >= 0");
   v_next_ = Eigen::VectorXd::Zero(n);
   v_prev_ = Eigen::VectorXd::Zero(n);
   v_prev2_ = Eigen::VectorXd::Zero(n);
   x0_ = elastic_force_ = delta_ = k_delta_ = Eigen::VectorXd::Zero(n);
   pcg_.prepare(fem_.pattern());
+  if (def_.pcg.coarse_group_cells > 0.0) {
+    // the cell: the edge of a cube cut into 6 tets of the mean volume (a lattice's spacing)
+    double volume = 0.0;
+    for (std::size_t e = 0; e < fem_.mesh().element_count(); ++e) volume += fem_.mesh().volume(e);
+    const double cell = std::cbrt(6.0 * volume / static_cast<double>(fem_.mesh().element_count()));
+    pcg_.set_coarse_groups(fem_.rest(), def_.pcg.coarse_group_cells * cell);
+  }
   contacts_.reset(fem_.mesh().node_count());
   constraints_changed();
 }
@@ -243,6 +252,31 @@ bool SoftBody::solve_step_system(const Eigen::VectorXd& b, Eigen::VectorXd& u) n
   } catch (...) {
     return false;
   }
+}
+
+bool SoftBody::solve_step_systems(const Eigen::VectorXd* const* b, Eigen::VectorXd* const* u,
+                                  int count) noexcept {
+  if (frozen_ || steps_ == 0 || count < 1 || count > ConstrainedPcg::kMaxColumns) return false;
+  for (int c = 0; c < count; ++c) {
+    if (b[c]->size() != fem_.dofs() || !b[c]->allFinite()) return false;
+    if (u[c]->size() != b[c]->size()) *u[c] = Eigen::VectorXd::Zero(b[c]->size());
+  }
+  bool converged[ConstrainedPcg::kMaxColumns] = {};
+  if (def_.solver == SoftSolver::pcg) {
+    PcgResult r[ConstrainedPcg::kMaxColumns];
+    pcg_.solve(a_, b, u, count, def_.pcg, r);
+    for (int c = 0; c < count; ++c) converged[c] = r[c].converged;
+  }
+  for (int c = 0; c < count; ++c) {
+    if (converged[c]) continue;
+    if (!last_step_factorized_) return false;
+    try {
+      if (!solver_.resolve(*b[c], *u[c])) return false;  // the factorization of this matrix
+    } catch (...) {
+      return false;
+    }
+  }
+  return true;
 }
 
 void SoftBody::step(double dt_s) noexcept {

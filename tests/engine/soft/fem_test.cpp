@@ -249,9 +249,9 @@ TEST(CorotationalFem, TheStepsOnePassIsTheThreeCallsExactly) {
     const Eigen::Matrix3d q = random_rotation(uniform(0.5, 3.0));
     Eigen::VectorXd x = separate.rest();
     for (Eigen::Index i = 0; i < x.size(); i += 3)
-      x.segment<3>(i) = q * (x.segment<3>(i) + 1e-3 * Eigen::Vector3d(uniform(-1, 1),
-                                                                      uniform(-1, 1),
-                                                                      uniform(-1, 1)));
+      x.segment<3>(i) =
+          q * (x.segment<3>(i) +
+               1e-3 * Eigen::Vector3d(uniform(-1, 1), uniform(-1, 1), uniform(-1, 1)));
     for (int step = 0; step < 2; ++step) {  // (the second from the first one's rotations)
       separate.update_rotations(x);
       SparseMatrixd k_separate = separate.pattern(), k_fused = fused.pattern();

@@ -91,7 +91,7 @@ class SoftWorld {
     bool stepped = false;                  // in the last physics step
     std::vector<Eigen::Vector3d> surface;  // surface_W after the last step
     std::unique_ptr<MeshBvh> near;         // of it: the point a hand near the body would touch
-    Eigen::VectorXd load;                  // a solve's right-hand side (work)
+    std::array<Eigen::VectorXd, 3> loads;  // the three solves' right-hand sides (work)
   };
   void clear_hands() noexcept;
   void add_hand(std::size_t index, const HapticState& hand) noexcept;

@@ -20,9 +20,11 @@
 // solve(); solve() never throws.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <vector>
 
+#include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <Eigen/IterativeLinearSolvers>
 #include <Eigen/SparseCore>
@@ -45,6 +47,10 @@ struct PcgDef {
   // factor's solves cost more than the iterations they save once it outgrows the cache,
   // 30k elements at 10 kPa)
   int incomplete_cholesky_max_nodes = 4000;
+  // SoftBody: the factor's coarse correction (a two-level preconditioner, docs/soft.md):
+  // the nodes grouped in cubes of this many cells, each group's translations; 0: none.
+  // Measured (BENCHMARKS.md): at 3 cells the iterations at 1 MPa halve
+  double coarse_group_cells = 3.0;
 };
 
 struct PcgResult {
@@ -70,12 +76,25 @@ class ConstrainedPcg {
   // breakdown (A not so, or a non-finite value) ends it with converged = false
   PcgResult solve(const SparseMatrixd& a, const Eigen::VectorXd& b, Eigen::VectorXd& x,
                   const PcgDef& def = {}) noexcept;
+  // up to kMaxColumns systems A x_c = b_c at once, each exactly as solve() would do it alone
+  // (bit for bit), in one pass over A and the factor per iteration for all: out[c] each
+  static constexpr int kMaxColumns = 3;
+  void solve(const SparseMatrixd& a, const Eigen::VectorXd* const* b, Eigen::VectorXd* const* x,
+             int count, const PcgDef& def, PcgResult* out) noexcept;
 
   // the incomplete Cholesky factor of a (the prepared pattern; held rows and columns taken
   // as the identity's) that solve() preconditions with from now on; false (and no factor:
   // block Jacobi) when it fails. Allocates; never throws
   bool factor(const SparseMatrixd& a) noexcept;
   bool factored() const noexcept { return factored_; }
+  // a coarse space for a two-level preconditioner beside the factor: the nodes (positions,
+  // 3 per node) grouped in cubes of side size_m, each group's three translations (P). With
+  // each factor() the Galerkin projection P^T A P (held rows out) is made and factorized
+  // (dense Cholesky), and the preconditioner becomes the factor's plus P (P^T A P)^-1 P^T
+  // (additive, symmetric). size_m <= 0, or more than kMaxCoarseGroups groups: none
+  static constexpr int kMaxCoarseGroups = 200;
+  void set_coarse_groups(const Eigen::VectorXd& positions, double size_m);
+  int coarse_groups() const noexcept { return groups_; }
   void drop_factor() noexcept { factored_ = false; }
 
   // the nodes whose velocity along a unit normal is held at 0 (they slide on a surface);
@@ -84,24 +103,30 @@ class ConstrainedPcg {
                    const std::vector<Eigen::Vector3d>& normals) noexcept;
 
  private:
-  // z = F B^-1 r (B: the factor, or the diagonal blocks; F: the filter); returns r . z
-  double precondition(const Eigen::VectorXd& r, Eigen::VectorXd& z, bool ic) noexcept;
-  // one step along p_ with q_ = A p_: x += alpha p_, r_ -= alpha F q_; returns |r_|
-  double update(double alpha, Eigen::VectorXd& x) noexcept;
+  struct Column {  // one right-hand side's iteration
+    Eigen::VectorXd r, z, p, q, t;
+  };
+  // z = F B^-1 r per column (B: the factor, or the diagonal blocks; F: the filter); r . z
+  // into rz
+  void precondition(Column* const* columns, int count, bool ic, double* rz) noexcept;
+  // one step along p with q = A p: x += alpha p, r -= alpha F q; returns |r|
+  double update(Column& column, double alpha, Eigen::VectorXd& x) noexcept;
   bool invert_blocks(const SparseMatrixd& a) noexcept;
-  void filter(Eigen::VectorXd& v) const noexcept;       // held entries and normals to 0
-  void block_factor();                                  // ic_'s L into the node blocks
-  void block_solve(Eigen::VectorXd& z) const noexcept;  // z <- L^-T L^-1 z
-  // q = A p by node columns: a node's three columns share their rows, in triples (the
-  // pattern's, checked by prepare()), so one row index serves a 3 x 3 block; returns p . q
-  double product(const SparseMatrixd& a, const Eigen::VectorXd& p,
-                 Eigen::VectorXd& q) const noexcept;
+  void filter(Eigen::VectorXd& v) const noexcept;  // held entries and normals to 0
+  void block_factor();                             // ic_'s L into the node blocks
+  // z_c <- L^-T L^-1 z_c for count columns
+  void block_solve(Eigen::VectorXd* const* z, int count) const noexcept;
+  // q_c = A p_c, pq[c] = p_c . q_c, for count columns; by node columns: a node's three
+  // columns share their rows, in triples (the pattern's, checked by prepare()), so one row
+  // index serves a 3 x 3 block
+  void product(const SparseMatrixd& a, const Eigen::VectorXd* const* p, Eigen::VectorXd* const* q,
+               int count, double* pq) const noexcept;
 
   Eigen::Index size_ = 0;
   std::vector<Eigen::Index> block_places_;      // 9 per node, column-major in the block
   std::vector<Eigen::Matrix3d> block_inverse_;  // per node
   Eigen::VectorXd free_;                        // 1 on free degrees of freedom, 0 on held
-  Eigen::VectorXd r_, z_, p_, q_, t_;
+  std::array<Column, kMaxColumns> columns_;
   std::vector<std::uint32_t> normal_nodes_;
   std::vector<Eigen::Vector3d> normals_;
   // the incomplete factor, and A with the held rows and columns as the identity's
@@ -115,6 +140,13 @@ class ConstrainedPcg {
   SparseMatrixd held_a_;
   std::vector<Eigen::Index> held_off_, held_diag_;  // value places in held_a_
   bool analysed_ = false, factored_ = false;
+  std::vector<int> group_;  // per node, its coarse group
+  int groups_ = 0;
+  bool coarse_ = false;  // the coarse operator is factorized
+  Eigen::LLT<Eigen::MatrixXd> coarse_llt_;
+  Eigen::VectorXd coarse_r_;
+  void factor_coarse();
+  double add_coarse(const Eigen::VectorXd& r, Eigen::VectorXd& z) noexcept;  // returns r . dz
   bool node_blocks_ = false;  // the pattern is by node blocks (product() may use them)
 };
 

@@ -90,6 +90,10 @@ class SoftBody {
   // warm-starting it. A unit load pattern w moves the nodes by h^2 A^-1 w over the next
   // step. False before the first step, on a frozen body, or when the solve fails.
   bool solve_step_system(const Eigen::VectorXd& b, Eigen::VectorXd& u) noexcept;
+  // up to ConstrainedPcg::kMaxColumns systems at once (the contact model's three loads),
+  // each exactly as solve_step_system alone, the PCG's passes shared; false if any fails
+  bool solve_step_systems(const Eigen::VectorXd* const* b, Eigen::VectorXd* const* u,
+                          int count) noexcept;
   double last_step_s() const noexcept { return last_step_s_; }  // its h [s]
 
   const Eigen::VectorXd& positions() const noexcept { return x_; }  // x, y, z per node
