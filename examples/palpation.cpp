@@ -27,11 +27,6 @@ using namespace hapto;
 
 namespace {
 
-// world -> the device's frame, through the scene's workspace map
-Eigen::Vector3d to_device(const engine::WorkspaceMap& m, const Eigen::Vector3d& p_W) {
-  return m.rotation.transpose() * (p_W - m.offset) / m.scale;
-}
-
 // the hand's target: above `a` until t0, down to `b` over 0.3 s, held
 struct Press {
   Eigen::Vector3d above_W, pressed_W;
@@ -56,7 +51,7 @@ double press_at(const engine::SceneModel& scene, double x, double y, double dept
   press->t0 = 0.6;  // the tissue settles under gravity first
   device::SimDef sd;
   sd.virtual_time = true;
-  sd.start_position = to_device(ws, press->above_W);
+  sd.start_position = ws.to_device(press->above_W);
   device::SimDevice joints(device::default_device_model(), sd);
   joints.open();
   device::HandDef hand;  // a firm grip that holds the depth against the tissue
@@ -65,8 +60,8 @@ double press_at(const engine::SceneModel& scene, double x, double y, double dept
   hand.damping_n_s_per_m = 300.0;
   hand.wrist = [](double) { return Eigen::Vector3d::Zero().eval(); };
   hand.target = [press, ws](double t, Eigen::Vector3d& p_D, Eigen::Vector3d& v_D) {
-    p_D = to_device(ws, press->at(t));
-    v_D = ws.rotation.transpose() * (press->at(t + 1e-4) - press->at(t)) / (1e-4 * ws.scale);
+    p_D = ws.to_device(press->at(t));
+    v_D = ws.velocity_to_device((press->at(t + 1e-4) - press->at(t)) / 1e-4);
   };
   joints.set_hand(hand);
 

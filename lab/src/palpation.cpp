@@ -57,10 +57,6 @@ class ScanPath {
 };
 
 // world <-> device frame: p_W = offset + R (scale p_D)
-Eigen::Vector3d to_device(const engine::WorkspaceMap& m, const Eigen::Vector3d& p_W) {
-  return m.rotation.transpose() * (p_W - m.offset) / m.scale;
-}
-
 std::size_t soft_index(const SceneModel& scene, const std::string& name) {
   for (std::size_t i = 0; i < scene.soft.size(); ++i)
     if (scene.soft[i]->name == name) return i;
@@ -267,7 +263,7 @@ PalpationMap palpate(const SceneModel& scene, const PalpationDef& def) {
   path->hold(def.settle_s);
   device::SimDef sd;
   sd.virtual_time = true;
-  sd.start_position = to_device(ws, start_W);
+  sd.start_position = ws.to_device(start_W);
   device::SimDevice joints(*engine::simulated_device_model(scene.def.device), sd);
   joints.open();
   device::HandDef hand;
@@ -277,8 +273,8 @@ PalpationMap palpate(const SceneModel& scene, const PalpationDef& def) {
   hand.target = [path, ws](double t, Eigen::Vector3d& p_D, Eigen::Vector3d& v_D) {
     Eigen::Vector3d p_W, v_W;
     path->at(t, p_W, v_W);
-    p_D = to_device(ws, p_W);
-    v_D = ws.rotation.transpose() * v_W / ws.scale;
+    p_D = ws.to_device(p_W);
+    v_D = ws.velocity_to_device(v_W);
   };
   hand.wrist = [](double) { return Eigen::Vector3d::Zero(); };  // the fingertip held level
   joints.set_hand(hand);

@@ -10,7 +10,8 @@ hapto_test(engine_tests hapto::engine
   ideal_device_loop_test.cpp
   guard_test.cpp
   haptic_world_test.cpp
-  run_health_test.cpp)
+  run_health_test.cpp
+  workspace_map_test.cpp)
 
 # the dual-rate engine: Bullet beside the haptic loop, recording and replay
 hapto_test(dual_rate_tests hapto::engine dual_rate_test.cpp peg_guidance_test.cpp two_hands_test.cpp

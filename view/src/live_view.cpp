@@ -196,8 +196,7 @@ struct LiveView::Impl {
 
   Eigen::Vector3d tool_W() const {
     const engine::WorkspaceMap& m = scene.def.workspace;
-    return pointer ? Eigen::Vector3d(m.offset + m.rotation * (m.scale * pointer->position()))
-                   : Eigen::Vector3d::Zero();
+    return pointer ? m.to_world(pointer->position()) : Eigen::Vector3d::Zero();
   }
 
   void aim_pointer() {
@@ -206,7 +205,7 @@ struct LiveView::Impl {
     glfwGetWindowSize(window, &w, &h);
     const Eigen::Vector3d p_W = on_view_plane(cam, anchor_W, cx, cy, w, h);
     const engine::WorkspaceMap& m = scene.def.workspace;
-    pointer->set_target(m.rotation.transpose() * (p_W - m.offset) / m.scale);
+    pointer->set_target(m.to_device(p_W));
   }
 
   void on_key(int key, int action) {

@@ -124,7 +124,7 @@ void HapticLoop::kinematics_stage(TickData& k) noexcept {
   }
   k.p_D = last_p_D_;
   const WorkspaceMap& map = def_.workspace;
-  k.p_W = map.offset + map.rotation * (map.scale * k.p_D);
+  k.p_W = map.to_world(k.p_D);
   k.v_W = map.rotation * (map.scale * k.v_D);
   k.R_W = map.rotation * k.sample.R_DT;
 }
