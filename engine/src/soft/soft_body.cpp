@@ -215,7 +215,8 @@ bool SoftBody::solve_step(double h) noexcept {
   last_step_factorized_ = false;
   if (def_.solver == SoftSolver::pcg) {
     refresh_preconditioner(h);
-    // the start of the iteration: the velocity extrapolated from the last two steps
+    // the start of the iteration: the velocity extrapolated along the quadratic through the
+    // last three (the line through two, early on)
     if (steps_ > 2) {
       v_next_ = 3.0 * (v_ - v_prev_) + v_prev2_;
     } else if (steps_ > 1) {
