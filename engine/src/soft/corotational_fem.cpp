@@ -299,17 +299,20 @@ double CorotationalFem::add_elastic_force(const Eigen::VectorXd& x,
   if (mesh_.nodes_per_element() != TetMesh::kLinear)
     return add_rotated_force<TetMesh::kQuadratic>(mesh_, k0_, rotation_, rest_, x, f);
   double energy = 0.0;
-  Eigen::Matrix3d h;
-  for (std::size_t e = 0; e < linear_.size(); ++e) {
-    const Eigen::Matrix3d& r = rotation_[e];
-    const Eigen::Matrix3d p = linear_stress(linear_[e], r, mesh_, e, rest_, x, h);
-    energy += 0.5 * p.cwiseProduct(h).sum();
-    const Eigen::Matrix3d rp = r * p;
-    const auto el = mesh_.element(e);
-    for (int a = 0; a < TetMesh::kLinear; ++a)
-      f.segment<3>(3 * el[a]).noalias() -= rp * linear_[e].g.col(a);
-  }
+  for (std::size_t e = 0; e < linear_.size(); ++e) energy += add_linear_force(e, x, f);
   return energy;
+}
+
+double CorotationalFem::add_linear_force(std::size_t e, const Eigen::VectorXd& x,
+                                         Eigen::VectorXd& f) const noexcept {
+  const LinearTet& t = linear_[e];
+  const Eigen::Matrix3d& r = rotation_[e];
+  Eigen::Matrix3d h;
+  const Eigen::Matrix3d p = linear_stress(t, r, mesh_, e, rest_, x, h);
+  const Eigen::Matrix3d rp = r * p;
+  const auto el = mesh_.element(e);
+  for (int a = 0; a < TetMesh::kLinear; ++a) f.segment<3>(3 * el[a]).noalias() -= rp * t.g.col(a);
+  return 0.5 * p.cwiseProduct(h).sum();
 }
 
 double CorotationalFem::elastic_energy(const Eigen::VectorXd& x) const noexcept {
@@ -359,20 +362,13 @@ double CorotationalFem::assemble_step(const Eigen::VectorXd& x, bool corotationa
   constexpr std::size_t kPerElement = 3 * TetMesh::kLinear * TetMesh::kLinear;
   long iterations = 0;
   double energy = 0.0;
-  Eigen::Matrix3d h;
   for (std::size_t e = 0; e < linear_.size(); ++e) {
-    Eigen::Matrix3d& r = rotation_[e];
     if (corotational) {
       const Eigen::Matrix3d df = deformation_gradient(e, x);
-      if (df.allFinite()) iterations += polar_update(df, r);
+      if (df.allFinite()) iterations += polar_update(df, rotation_[e]);
     }
-    const LinearTet& t = linear_[e];
-    add_linear_blocks(t, r, block_offset_.data() + e * kPerElement, values);
-    const Eigen::Matrix3d p = linear_stress(t, r, mesh_, e, rest_, x, h);
-    energy += 0.5 * p.cwiseProduct(h).sum();
-    const Eigen::Matrix3d rp = r * p;
-    const auto el = mesh_.element(e);
-    for (int a = 0; a < TetMesh::kLinear; ++a) f.segment<3>(3 * el[a]).noalias() -= rp * t.g.col(a);
+    add_linear_blocks(linear_[e], rotation_[e], block_offset_.data() + e * kPerElement, values);
+    energy += add_linear_force(e, x, f);
   }
   if (corotational)
     last_iterations_ = static_cast<double>(iterations) /

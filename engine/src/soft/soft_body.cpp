@@ -240,21 +240,6 @@ bool SoftBody::solve_step(double h) noexcept {
   return solve_factorized();
 }
 
-bool SoftBody::solve_step_system(const Eigen::VectorXd& b, Eigen::VectorXd& u) noexcept {
-  if (frozen_ || steps_ == 0 || b.size() != fem_.dofs() || !b.allFinite()) return false;
-  if (u.size() != b.size()) u = Eigen::VectorXd::Zero(b.size());
-  if (def_.solver == SoftSolver::pcg) {
-    const PcgResult r = pcg_.solve(a_, b, u, def_.pcg);
-    if (r.converged) return true;
-  }
-  if (!last_step_factorized_) return false;
-  try {
-    return solver_.resolve(b, u);  // the factorization of this very matrix
-  } catch (...) {
-    return false;
-  }
-}
-
 bool SoftBody::solve_step_systems(const Eigen::VectorXd* const* b, Eigen::VectorXd* const* u,
                                   int count) noexcept {
   if (frozen_ || steps_ == 0 || count < 1 || count > ConstrainedPcg::kMaxColumns) return false;

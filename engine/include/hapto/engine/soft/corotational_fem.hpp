@@ -87,6 +87,9 @@ class CorotationalFem {
   double last_iterations_ = 0.0;
 
   Eigen::Matrix3d deformation_gradient(std::size_t e, const Eigen::VectorXd& x) const noexcept;
+  // 4-node element e's force at x (its rotation now) added to f; returns its energy
+  double add_linear_force(std::size_t e, const Eigen::VectorXd& x,
+                          Eigen::VectorXd& f) const noexcept;
 };
 
 // A x = b for a symmetric positive definite A of a fixed pattern, with some degrees of

@@ -86,12 +86,11 @@ class SoftBody {
   void step(double dt_s) noexcept;
 
   // the last step's own system, for the haptic coupling (docs/soft.md, Feeling it): solves
-  // A u = b with the matrix and solver that step used (the fixed rows held at 0), u
-  // warm-starting it. A unit load pattern w moves the nodes by h^2 A^-1 w over the next
-  // step. False before the first step, on a frozen body, or when the solve fails.
-  bool solve_step_system(const Eigen::VectorXd& b, Eigen::VectorXd& u) noexcept;
-  // up to ConstrainedPcg::kMaxColumns systems at once (the contact model's three loads),
-  // each exactly as solve_step_system alone, the PCG's passes shared; false if any fails
+  // A u_c = b_c for up to ConstrainedPcg::kMaxColumns right-hand sides (the contact model's
+  // three loads, the PCG's passes shared) with the matrix and solver that step used (the
+  // fixed rows held at 0), each u_c warm-starting its solve. A unit load pattern w moves
+  // the nodes by h^2 A^-1 w over the next step. False before the first step, on a frozen
+  // body, or when a solve fails.
   bool solve_step_systems(const Eigen::VectorXd* const* b, Eigen::VectorXd* const* u,
                           int count) noexcept;
   double last_step_s() const noexcept { return last_step_s_; }  // its h [s]
